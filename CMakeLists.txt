@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(arbor VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ARBOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ARBOR_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+option(ARBOR_TESTS "Build the GoogleTest suites" ON)
+option(ARBOR_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(ARBOR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ARBOR_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+
+# The revision is read at configure time; `arbor version` prints it.
+execute_process(
+  COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE ARBOR_GIT_REVISION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ARBOR_GIT_REVISION)
+  set(ARBOR_GIT_REVISION "unknown")
+endif()
+
+# One target per module, linked downwards only (DESIGN.md).
+add_subdirectory(core)
+add_subdirectory(games)
+add_subdirectory(engine)
+add_subdirectory(cli)
+
+if(ARBOR_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ARBOR_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# `cmake --build B --target format` rewrites the sources in place;
+# `format-check` fails on any difference (scripts/test runs it).
+file(GLOB_RECURSE ARBOR_FORMAT_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/core/*.[ch]pp ${CMAKE_SOURCE_DIR}/core/*.h
+  ${CMAKE_SOURCE_DIR}/games/*.[ch]pp ${CMAKE_SOURCE_DIR}/games/*.h
+  ${CMAKE_SOURCE_DIR}/engine/*.[ch]pp ${CMAKE_SOURCE_DIR}/engine/*.h
+  ${CMAKE_SOURCE_DIR}/nn/*.[ch]pp ${CMAKE_SOURCE_DIR}/nn/*.h
+  ${CMAKE_SOURCE_DIR}/selfplay/*.[ch]pp ${CMAKE_SOURCE_DIR}/selfplay/*.h
+  ${CMAKE_SOURCE_DIR}/gtp/*.[ch]pp ${CMAKE_SOURCE_DIR}/gtp/*.h
+  ${CMAKE_SOURCE_DIR}/rl/*.[ch]pp ${CMAKE_SOURCE_DIR}/rl/*.h
+  ${CMAKE_SOURCE_DIR}/cli/*.[ch]pp ${CMAKE_SOURCE_DIR}/cli/*.h
+  ${CMAKE_SOURCE_DIR}/tests/*.[ch]pp ${CMAKE_SOURCE_DIR}/tests/*.h
+  ${CMAKE_SOURCE_DIR}/bench/*.[ch]pp ${CMAKE_SOURCE_DIR}/bench/*.h)
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${ARBOR_FORMAT_SOURCES} COMMENT "clang-format -i")
+  add_custom_target(format-check COMMAND ${CLANG_FORMAT} --dry-run --Werror ${ARBOR_FORMAT_SOURCES}
+    COMMENT "clang-format --dry-run --Werror")
+endif()

@@ -1,0 +1,21 @@
+// A subcommand of `arbor`: its CLI11 sub-app and what runs when it is chosen.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+namespace CLI {
+class App;
+}
+
+namespace arbor::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  // Returns the process exit code. May throw ConfigError (exit 2).
+  std::function<int()> run;
+};
+
+Command add_play_command(CLI::App& parent);
+
+}  // namespace arbor::cli

@@ -1,0 +1,75 @@
+// arbor: the one binary. Dispatches to subcommands; each lives in its own file.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <vector>
+
+#include "arbor_version.h"
+#include "cli/command.h"
+#include "cli/options.h"
+
+namespace {
+
+// The deepest subcommand the user named, for printing the right usage.
+const CLI::App* selected_app(const CLI::App& app) {
+  const CLI::App* current = &app;
+  while (true) {
+    const auto subs = current->get_subcommands();
+    if (subs.empty()) return current;
+    current = subs.front();
+  }
+}
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Arbor: Monte Carlo tree search engine for Go, gomoku and Stratego-lite", "arbor"};
+  app.require_subcommand(1);
+
+  CLI::App* version = app.add_subcommand("version", "Print the version and the git revision");
+  std::vector<arbor::cli::Command> commands;
+  commands.push_back(arbor::cli::add_play_command(app));
+
+  // CLI11 would report a misspelt command as "a subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
+    if (!known) {
+      std::cerr << "arbor: error: unknown command '" << argv[1] << "'\n\n" << app.help();
+      return 2;
+    }
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help
+  } catch (const CLI::ParseError& e) {
+    const CLI::App* where = selected_app(app);
+    std::cerr << "arbor: error: " << one_line(e.what()) << "\n\n"
+              << where->help(where == &app ? "" : "arbor");
+    return 2;
+  }
+
+  if (version->parsed()) {
+    std::printf("arbor %s (git %s)\n", ARBOR_VERSION, ARBOR_GIT_REVISION);
+    return 0;
+  }
+  for (auto& command : commands) {
+    if (!command.app->parsed()) continue;
+    try {
+      return command.run();
+    } catch (const arbor::cli::ConfigError& e) {
+      std::cerr << "arbor " << command.app->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  return 2;
+}

@@ -1,0 +1,169 @@
+#include "cli/options.h"
+
+#include <toml++/toml.h>
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace arbor::cli {
+
+Options::Options(CLI::App& app) : app_(app) {
+  app_.add_option("--config", config_path_, "TOML file with values for any of the options below")
+      ->check(CLI::ExistingFile);
+  app_.add_flag("--print-config", print_config_, "Print the resolved configuration and exit");
+}
+
+Options::Entry& Options::push(const std::string& key, Field field, CLI::Option* option) {
+  Entry e;
+  e.key = key;
+  e.field = field;
+  e.option = option;
+  entries_.push_back(std::move(e));
+  return entries_.back();
+}
+
+void Options::add(const std::string& key, int* field, const std::string& help, std::int64_t lo,
+                  std::int64_t hi) {
+  auto& e = push(key, field, app_.add_option("--" + key, *field, help)->capture_default_str());
+  e.lo = static_cast<double>(lo), e.hi = static_cast<double>(hi), e.ranged = true;
+}
+
+void Options::add(const std::string& key, std::int64_t* field, const std::string& help,
+                  std::int64_t lo, std::int64_t hi) {
+  auto& e = push(key, field, app_.add_option("--" + key, *field, help)->capture_default_str());
+  e.lo = static_cast<double>(lo), e.hi = static_cast<double>(hi), e.ranged = true;
+}
+
+void Options::add(const std::string& key, double* field, const std::string& help, double lo,
+                  double hi) {
+  auto& e = push(key, field, app_.add_option("--" + key, *field, help)->capture_default_str());
+  e.lo = lo, e.hi = hi, e.ranged = true;
+}
+
+void Options::add(const std::string& key, bool* field, const std::string& help) {
+  push(key, field, app_.add_flag("--" + key + ",!--no-" + key, *field, help));
+}
+
+void Options::add(const std::string& key, std::string* field, const std::string& help,
+                  std::vector<std::string> choices) {
+  std::string text = help;
+  if (!choices.empty()) {
+    text += " (";
+    for (std::size_t i = 0; i < choices.size(); ++i) text += (i ? "|" : "") + choices[i];
+    text += ")";
+  }
+  auto& e = push(key, field, app_.add_option("--" + key, *field, text)->capture_default_str());
+  e.choices = std::move(choices);
+}
+
+namespace {
+
+template <class T>
+T integer_value(const toml::node& node, const std::string& key, const std::string& path) {
+  const auto* v = node.as_integer();
+  if (v == nullptr) throw ConfigError(path + ": key '" + key + "' must be an integer");
+  const std::int64_t x = v->get();
+  if (x < std::numeric_limits<T>::min() || x > std::numeric_limits<T>::max())
+    throw ConfigError(path + ": key '" + key + "' is out of range");
+  return static_cast<T>(x);
+}
+
+}  // namespace
+
+void Options::load_file(const std::string& path) {
+  toml::table table;
+  try {
+    table = toml::parse_file(path);
+  } catch (const toml::parse_error& err) {
+    std::ostringstream os;
+    os << path << ":" << err.source().begin.line << ":" << err.source().begin.column << ": "
+       << err.description();
+    throw ConfigError(os.str());
+  }
+  std::set<std::string> known;
+  for (Entry& e : entries_) {
+    known.insert(e.key);
+    const toml::node* node = table.get(e.key);
+    if (node == nullptr || e.option->count() > 0) continue;  // a flag beats the file
+    std::visit(
+        [&](auto* field) {
+          using T = std::remove_pointer_t<decltype(field)>;
+          if constexpr (std::is_same_v<T, bool>) {
+            const auto* v = node->as_boolean();
+            if (v == nullptr)
+              throw ConfigError(path + ": key '" + e.key + "' must be true or false");
+            *field = v->get();
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            const auto* v = node->as_string();
+            if (v == nullptr) throw ConfigError(path + ": key '" + e.key + "' must be a string");
+            *field = v->get();
+          } else if constexpr (std::is_same_v<T, double>) {
+            if (const auto* i = node->as_integer()) {
+              *field = static_cast<double>(i->get());
+            } else if (const auto* f = node->as_floating_point()) {
+              *field = f->get();
+            } else {
+              throw ConfigError(path + ": key '" + e.key + "' must be a number");
+            }
+          } else {
+            *field = integer_value<T>(*node, e.key, path);
+          }
+        },
+        e.field);
+  }
+  for (const auto& [k, v] : table) {
+    const std::string key(k.str());
+    if (!known.contains(key)) throw ConfigError(path + ": unknown key '" + key + "'");
+  }
+}
+
+void Options::check(const Entry& e) const {
+  std::visit(
+      [&](auto* field) {
+        using T = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          if (e.choices.empty()) return;
+          for (const auto& c : e.choices)
+            if (*field == c) return;
+          std::string list;
+          for (std::size_t i = 0; i < e.choices.size(); ++i) list += (i ? ", " : "") + e.choices[i];
+          throw ConfigError(e.key + ": '" + *field + "' is not one of " + list);
+        } else if constexpr (!std::is_same_v<T, bool>) {
+          if (!e.ranged) return;
+          const double x = static_cast<double>(*field);
+          if (!(x >= e.lo && x <= e.hi) || std::isnan(x)) {
+            std::ostringstream os;
+            os << e.key << ": " << *field << " is out of range [" << e.lo << ", " << e.hi << "]";
+            throw ConfigError(os.str());
+          }
+        }
+      },
+      e.field);
+}
+
+void Options::resolve() {
+  if (!config_path_.empty()) load_file(config_path_);
+  for (const Entry& e : entries_) check(e);
+}
+
+std::string Options::to_toml() const {
+  toml::table table;
+  for (const Entry& e : entries_) {
+    std::visit(
+        [&](auto* field) {
+          using T = std::remove_pointer_t<decltype(field)>;
+          if constexpr (std::is_same_v<T, int>) {
+            table.insert(e.key, static_cast<std::int64_t>(*field));
+          } else {
+            table.insert(e.key, *field);
+          }
+        },
+        e.field);
+  }
+  std::ostringstream os;
+  os << table << "\n";
+  return os.str();
+}
+
+}  // namespace arbor::cli

@@ -1,0 +1,71 @@
+// Binds the fields of a subcommand's config struct to command-line flags and
+// to keys of an optional TOML config file, with one spelling for both
+// (`--playouts 800` on the command line, `playouts = 800` in the file).
+// Precedence: built-in default < config file < flag. Every value is range
+// checked after both are read; unknown file keys are an error; the resolved
+// configuration prints as TOML (`--print-config`).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
+namespace arbor::cli {
+
+// A bad value or file: the message names the key and is shown to the user.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Options {
+ public:
+  explicit Options(CLI::App& app);
+  Options(const Options&) = delete;
+  Options& operator=(const Options&) = delete;
+
+  void add(const std::string& key, int* field, const std::string& help, std::int64_t lo,
+           std::int64_t hi);
+  void add(const std::string& key, std::int64_t* field, const std::string& help, std::int64_t lo,
+           std::int64_t hi);
+  void add(const std::string& key, double* field, const std::string& help, double lo, double hi);
+  void add(const std::string& key, bool* field, const std::string& help);
+  void add(const std::string& key, std::string* field, const std::string& help,
+           std::vector<std::string> choices = {});
+
+  // Reads the config file if one was named, then checks every value.
+  // Throws ConfigError. Call after the command line has been parsed.
+  void resolve();
+
+  bool print_config_requested() const { return print_config_; }
+  std::string to_toml() const;
+
+ private:
+  using Field = std::variant<int*, std::int64_t*, double*, bool*, std::string*>;
+  struct Entry {
+    std::string key;
+    Field field;
+    CLI::Option* option = nullptr;
+    double lo = 0, hi = 0;
+    bool ranged = false;
+    std::vector<std::string> choices;
+  };
+  Entry& push(const std::string& key, Field field, CLI::Option* option);
+  void load_file(const std::string& path);
+  void check(const Entry& e) const;
+
+  CLI::App& app_;
+  std::vector<Entry> entries_;
+  std::string config_path_;
+  bool print_config_ = false;
+};
+
+}  // namespace arbor::cli

@@ -1,0 +1,2 @@
+add_library(arbor_engine INTERFACE)
+target_link_libraries(arbor_engine INTERFACE arbor_games Threads::Threads)

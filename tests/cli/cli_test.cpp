@@ -1,0 +1,132 @@
+// The `arbor` binary as a user meets it: help, version, errors, configuration.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "tests/support/process.h"
+
+namespace arbor {
+namespace {
+
+using testing::run_process;
+
+const std::string kArbor = ARBOR_BINARY;
+
+int count_lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const auto r = run_process({kArbor, "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("play"), std::string::npos);
+  EXPECT_NE(r.out.find("version"), std::string::npos);
+  const auto sub = run_process({kArbor, "play", "--help"});
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.out.find("--playouts"), std::string::npos);
+}
+
+TEST(Cli, VersionPrintsNumberAndRevision) {
+  const auto r = run_process({kArbor, "version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("arbor 0.", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("(git "), std::string::npos);
+  EXPECT_EQ(count_lines(r.out), 1);
+}
+
+TEST(Cli, UnknownCommandIsAOneLineErrorWithUsageAndExitTwo) {
+  const auto r = run_process({kArbor, "nonsense"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(first_line(r.err), "arbor: error: unknown command 'nonsense'");
+  EXPECT_NE(r.err.find("Usage:"), std::string::npos);
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(Cli, BadFlagsExitTwo) {
+  for (const std::vector<std::string>& argv :
+       {std::vector<std::string>{kArbor, "play", "--bogus"},
+        std::vector<std::string>{kArbor, "play", "--playouts", "many"},
+        std::vector<std::string>{kArbor}}) {
+    const auto r = run_process(argv);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("arbor: error: ", 0), 0u) << r.err;
+  }
+}
+
+TEST(Cli, OutOfRangeValueNamesTheKey) {
+  const auto r = run_process({kArbor, "play", "--playouts", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("playouts: 0 is out of range"), std::string::npos) << r.err;
+  const auto c = run_process({kArbor, "play", "--game", "chess"});
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("game: 'chess' is not one of"), std::string::npos) << c.err;
+}
+
+TEST(Cli, ConfigFileIsReadCheckedAndOverriddenByFlags) {
+  testing::TempDir dir;
+  const std::string good = dir.file("good.toml");
+  std::ofstream(good) << "playouts = 123\nseed = 9\ngame = \"nim\"\n";
+  auto r = run_process({kArbor, "play", "--config", good, "--seed", "4", "--print-config"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("playouts = 123"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seed = 4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("game = 'nim'"), std::string::npos) << r.out;
+
+  // The printed configuration reads back as the same configuration.
+  const std::string printed = dir.file("printed.toml");
+  std::ofstream(printed) << r.out;
+  const auto again = run_process({kArbor, "play", "--config", printed, "--print-config"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, r.out);
+
+  const std::string unknown = dir.file("unknown.toml");
+  std::ofstream(unknown) << "playouts = 5\nplayots = 6\n";
+  r = run_process({kArbor, "play", "--config", unknown});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown key 'playots'"), std::string::npos) << r.err;
+
+  const std::string range = dir.file("range.toml");
+  std::ofstream(range) << "playouts = -5\n";
+  r = run_process({kArbor, "play", "--config", range});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("playouts: -5 is out of range"), std::string::npos) << r.err;
+
+  const std::string typed = dir.file("typed.toml");
+  std::ofstream(typed) << "playouts = \"lots\"\n";
+  r = run_process({kArbor, "play", "--config", typed});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'playouts' must be an integer"), std::string::npos) << r.err;
+
+  const std::string broken = dir.file("broken.toml");
+  std::ofstream(broken) << "playouts = = 3\n";
+  r = run_process({kArbor, "play", "--config", broken});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("broken.toml:1:"), std::string::npos) << r.err;
+}
+
+TEST(Cli, PlayIsAPlayableGame) {
+  // The human (X) plays the centre, tries an occupied cell and a junk word,
+  // then leaves; the engine answered in between.
+  const auto r = run_process({kArbor, "play", "--playouts", "2000"}, "b2\nb2\nxyz\nquit\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("arbor (O) plays"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a legal move: 'b2'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a legal move: 'xyz'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bye"), std::string::npos);
+}
+
+TEST(Cli, EngineAgainstItselfDrawsTicTacToe) {
+  const auto r = run_process({kArbor, "play", "--human", "none", "--playouts", "20000"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("draw"), std::string::npos) << r.out;
+}
+
+TEST(Cli, EndOfInputEndsTheGameCleanly) {
+  const auto r = run_process({kArbor, "play"}, "");
+  EXPECT_EQ(r.exit_code, 0);
+}
+
+}  // namespace
+}  // namespace arbor

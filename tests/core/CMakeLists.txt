@@ -1,0 +1,2 @@
+arbor_test(core_test core_test.cpp)
+target_link_libraries(core_test PRIVATE arbor_core)

@@ -1,0 +1,4 @@
+arbor_test(engine_mcts_test mcts_test.cpp)
+target_link_libraries(engine_mcts_test PRIVATE arbor_engine)
+arbor_test(engine_solver_agreement_test solver_agreement_test.cpp)
+target_link_libraries(engine_solver_agreement_test PRIVATE arbor_engine)

@@ -1,0 +1,4 @@
+arbor_test(games_conformance_test conformance_test.cpp)
+target_link_libraries(games_conformance_test PRIVATE arbor_games)
+arbor_test(games_tiny_test tiny_games_test.cpp)
+target_link_libraries(games_tiny_test PRIVATE arbor_games)

@@ -41,6 +41,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(games)
 add_subdirectory(engine)
+add_subdirectory(gtp)
 add_subdirectory(cli)
 
 if(ARBOR_TESTS)

@@ -17,5 +17,6 @@ struct Command {
 };
 
 Command add_play_command(CLI::App& parent);
+Command add_bench_command(CLI::App& parent);
 
 }  // namespace arbor::cli

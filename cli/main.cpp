@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   CLI::App* version = app.add_subcommand("version", "Print the version and the git revision");
   std::vector<arbor::cli::Command> commands;
   commands.push_back(arbor::cli::add_play_command(app));
+  commands.push_back(arbor::cli::add_bench_command(app));
 
   // CLI11 would report a misspelt command as "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "cli/options.h"
 #include "engine/mcts.h"
+#include "games/go/state.h"
 #include "games/nim.h"
 #include "games/tictactoe.h"
 
@@ -17,6 +18,7 @@ namespace {
 
 struct PlayConfig {
   std::string game = "tictactoe";
+  int size = 9;
   std::string human = "first";
   int playouts = 20000;
   std::int64_t seed = 1;
@@ -91,7 +93,8 @@ Command add_play_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand("play", "Play a game in the terminal against the engine");
   auto cfg = std::make_shared<PlayConfig>();
   auto options = std::make_shared<Options>(*app);
-  options->add("game", &cfg->game, "Game to play", {"tictactoe", "nim"});
+  options->add("game", &cfg->game, "Game to play", {"tictactoe", "nim", "go"});
+  options->add("size", &cfg->size, "Board size (Go)", go::kMinSize, go::kMaxSize);
   options->add("human", &cfg->human, "Which side the human takes", {"first", "second", "none"});
   options->add("playouts", &cfg->playouts, "Engine playouts per move", 1, 100'000'000);
   options->add("seed", &cfg->seed, "Seed of the engine's random choices", 0,
@@ -105,6 +108,8 @@ Command add_play_command(CLI::App& parent) {
               return 0;
             }
             if (cfg->game == "nim") return play_loop(nim::State{}, *cfg, std::cin, std::cout);
+            if (cfg->game == "go")
+              return play_loop(go::State{cfg->size}, *cfg, std::cin, std::cout);
             return play_loop(tictactoe::State{}, *cfg, std::cin, std::cout);
           }};
 }

@@ -2,8 +2,9 @@
 // (move generation, playouts) can hold lists on the stack.
 #pragma once
 
-#include <array>
+#include <algorithm>
 #include <cstddef>
+#include <type_traits>
 
 #include "core/check.h"
 
@@ -11,8 +12,25 @@ namespace arbor {
 
 template <class T, std::size_t N>
 class FixedVector {
+  static_assert(std::is_trivially_copyable_v<T>, "FixedVector holds plain values");
+
  public:
   using value_type = T;
+
+  FixedVector() = default;
+  // Copies only the used prefix: a game history with room for a thousand
+  // moves costs what it holds, not what it could hold.
+  FixedVector(const FixedVector& other) : size_(other.size_) {
+    std::copy(other.data_, other.data_ + size_, data_);
+  }
+  FixedVector& operator=(const FixedVector& other) {
+    size_ = other.size_;
+    std::copy(other.data_, other.data_ + size_, data_);
+    return *this;
+  }
+  bool operator==(const FixedVector& other) const {
+    return size_ == other.size_ && std::equal(data_, data_ + size_, other.data_);
+  }
   using iterator = T*;
   using const_iterator = const T*;
 
@@ -45,15 +63,16 @@ class FixedVector {
   T& back() { return (*this)[size_ - 1]; }
   const T& back() const { return (*this)[size_ - 1]; }
 
-  T* begin() { return data_.data(); }
-  T* end() { return data_.data() + size_; }
-  const T* begin() const { return data_.data(); }
-  const T* end() const { return data_.data() + size_; }
-  T* data() { return data_.data(); }
-  const T* data() const { return data_.data(); }
+  T* begin() { return data_; }
+  T* end() { return data_ + size_; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
 
  private:
-  std::array<T, N> data_{};
+  // Left uninitialised on purpose: only the first size_ elements are live.
+  T data_[N];
   std::size_t size_ = 0;
 };
 

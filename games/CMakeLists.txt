@@ -1,2 +1,4 @@
-add_library(arbor_games STATIC tictactoe.cpp nim.cpp symmetry.cpp)
+add_library(arbor_games STATIC
+  tictactoe.cpp nim.cpp symmetry.cpp
+  go/board.cpp go/state.cpp go/ownership.cpp)
 target_link_libraries(arbor_games PUBLIC arbor_core)

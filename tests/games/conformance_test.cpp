@@ -8,6 +8,7 @@
 #include <set>
 #include <vector>
 
+#include "games/go/state.h"
 #include "games/nim.h"
 #include "games/symmetry.h"
 #include "games/tictactoe.h"
@@ -29,10 +30,23 @@ struct NimSetup {
   static constexpr int kGames = 300;
 };
 
+struct Go9Setup {
+  using State = go::State;
+  static State make() { return State{9}; }
+  static constexpr int kMaxPlies = 3 * 81;
+  static constexpr int kGames = 6;
+};
+struct Go5Setup {
+  using State = go::State;
+  static State make() { return State{5}; }
+  static constexpr int kMaxPlies = 3 * 25;
+  static constexpr int kGames = 40;
+};
+
 template <class Setup>
 class Conformance : public ::testing::Test {};
 
-using GameTypes = ::testing::Types<TicTacToeSetup, NimSetup>;
+using GameTypes = ::testing::Types<TicTacToeSetup, NimSetup, Go5Setup, Go9Setup>;
 TYPED_TEST_SUITE(Conformance, GameTypes);
 
 template <Game S>

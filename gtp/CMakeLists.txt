@@ -1,0 +1,2 @@
+add_library(arbor_gtp STATIC sgf.cpp)
+target_link_libraries(arbor_gtp PUBLIC arbor_games)

@@ -1,0 +1,209 @@
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "games/go/ownership.h"
+#include "games/go/state.h"
+#include "tests/support/go_position.h"
+
+namespace arbor {
+namespace {
+
+using go::kBlack;
+using go::kWhite;
+using testing::go_position;
+using testing::vertex;
+
+TEST(GoBoard, EyesInTheCornerOnTheEdgeAndInTheMiddle) {
+  auto s = go_position({
+      ".X.X.",
+      "XXXXX",
+      "X.X.X",
+      "XX.XX",
+      ".XOX.",
+  });
+  const auto& b = s.board();
+  EXPECT_TRUE(b.is_true_eye(vertex(s, "A5"), kBlack));   // corner
+  EXPECT_TRUE(b.is_true_eye(vertex(s, "C5"), kBlack));   // edge
+  EXPECT_TRUE(b.is_true_eye(vertex(s, "A1"), kBlack));   // corner, diagonal B2 black
+  EXPECT_TRUE(b.is_true_eye(vertex(s, "E1"), kBlack));   // corner, diagonal D2 black
+  EXPECT_TRUE(b.is_true_eye(vertex(s, "B3"), kBlack));   // middle, diagonal C2 empty
+  EXPECT_FALSE(b.is_true_eye(vertex(s, "B3"), kWhite));  // Black's eye is no eye of White's
+  EXPECT_FALSE(b.is_true_eye(vertex(s, "C2"), kBlack));  // C1 is White: not surrounded
+}
+
+TEST(GoBoard, DiagonalRuleForEyes) {
+  // The middle point C3: one enemy diagonal is allowed, two are not; on the
+  // edge (C1) and in the corner (A1) none is.
+  auto one = go_position({".....", ".XXO.", ".X.X.", ".XXX.", "....."});
+  EXPECT_TRUE(one.board().is_true_eye(vertex(one, "C3"), kBlack));
+  auto two = go_position({".....", ".OXO.", ".X.X.", ".XXX.", "....."});
+  EXPECT_FALSE(two.board().is_true_eye(vertex(two, "C3"), kBlack));
+  auto edge = go_position({".....", ".....", ".....", ".OXX.", ".X.X."});
+  EXPECT_FALSE(edge.board().is_true_eye(vertex(edge, "C1"), kBlack));
+  auto edge_ok = go_position({".....", ".....", ".....", ".XXX.", ".X.X."});
+  EXPECT_TRUE(edge_ok.board().is_true_eye(vertex(edge_ok, "C1"), kBlack));
+  auto corner = go_position({".....", ".....", ".....", "XO...", ".X..."});
+  EXPECT_FALSE(corner.board().is_true_eye(vertex(corner, "A1"), kBlack));
+  auto corner_ok = go_position({".....", ".....", ".....", "XX...", ".X..."});
+  EXPECT_TRUE(corner_ok.board().is_true_eye(vertex(corner_ok, "A1"), kBlack));
+}
+
+TEST(GoBoard, FixedHandicapMatchesTheReferenceImplementation) {
+  // As GNU Go 3.8 (the GTP reference implementation) answers fixed_handicap.
+  const std::map<std::pair<int, int>, std::string> expected = {
+      {{7, 2}, "E5 C3"},
+      {{7, 4}, "C5 E5 C3 E3"},
+      {{8, 3}, "C6 F6 C3"},
+      {{9, 2}, "G7 C3"},
+      {{9, 5}, "C7 G7 E5 C3 G3"},
+      {{9, 6}, "C7 G7 C5 G5 C3 G3"},
+      {{9, 7}, "C7 G7 C5 E5 G5 C3 G3"},
+      {{9, 8}, "C7 E7 G7 C5 G5 C3 E3 G3"},
+      {{9, 9}, "C7 E7 G7 C5 E5 G5 C3 E3 G3"},
+      {{13, 3}, "D10 K10 D4"},
+      {{13, 9}, "D10 G10 K10 D7 G7 K7 D4 G4 K4"},
+      {{19, 2}, "Q16 D4"},
+      {{19, 4}, "D16 Q16 D4 Q4"},
+      {{19, 5}, "D16 Q16 K10 D4 Q4"},
+      {{19, 8}, "D16 K16 Q16 D10 Q10 D4 K4 Q4"},
+      {{19, 9}, "D16 K16 Q16 D10 K10 Q10 D4 K4 Q4"},
+  };
+  for (const auto& [key, text] : expected) {
+    go::State s(key.first);
+    const auto points = go::fixed_handicap(s.board(), key.second);
+    ASSERT_TRUE(points.has_value()) << key.first << "/" << key.second;
+    std::string got;
+    for (go::Point p : *points) {
+      if (!got.empty()) got += ' ';
+      got += s.action_to_string(s.action_of(p));
+    }
+    EXPECT_EQ(got, text) << key.first << "/" << key.second;
+  }
+  // Where GNU Go answers "invalid handicap".
+  for (auto [size, count] : {std::pair{7, 5}, {8, 5}, {6, 2}, {19, 10}, {19, 1}, {5, 2}})
+    EXPECT_FALSE(go::fixed_handicap(go::State(size).board(), count).has_value())
+        << size << "/" << count;
+}
+
+TEST(GoBoard, HandicapStonesAreSetupAndWhiteMoves) {
+  go::State s(9);
+  const auto stones = go::fixed_handicap(s.board(), 4);
+  ASSERT_TRUE(stones.has_value());
+  for (go::Point p : *stones) ASSERT_TRUE(s.set_setup_stone(p, kBlack));
+  s.set_to_move(kWhite);
+  EXPECT_EQ(s.setup().size(), 4u);
+  EXPECT_EQ(s.ply(), 0);
+  EXPECT_EQ(s.board().at(vertex(s, "C3")), kBlack);
+  EXPECT_EQ(s.to_move(), 1);
+  s.play(kWhite, vertex(s, "E5"));
+  EXPECT_FALSE(s.set_setup_stone(vertex(s, "A1"), kBlack)) << "setup after the first move";
+}
+
+TEST(GoBoard, VerticesFollowGtp) {
+  go::State s(19);
+  EXPECT_EQ(s.action_to_string(0), "A19");
+  EXPECT_EQ(s.action_to_string(18), "T19");
+  EXPECT_EQ(s.action_to_string(18 * 19), "A1");
+  EXPECT_EQ(s.parse_action("j10"), s.parse_action("J10"));
+  EXPECT_FALSE(s.parse_action("I5"));  // there is no I column
+  EXPECT_FALSE(s.parse_action("A20"));
+  EXPECT_FALSE(s.parse_action("A0"));
+  EXPECT_FALSE(s.parse_action("A05"));
+  EXPECT_EQ(s.parse_action("PASS"), s.pass_action());
+  go::State nine(9);
+  EXPECT_FALSE(nine.parse_action("K5"));  // off a 9x9 board
+}
+
+TEST(GoFeatures, AlphaZeroPlanesHoldEightPositionsFromTheMoversView) {
+  go::State s(5);
+  s.play(kBlack, vertex(s, "C3"));
+  s.play(kWhite, vertex(s, "D3"));
+  const auto shape = s.plane_shape();
+  ASSERT_EQ(shape.planes, 17);
+  std::vector<float> planes(static_cast<std::size_t>(shape.size()));
+  s.encode(planes);
+  const int c3 = *s.parse_action("C3"), d3 = *s.parse_action("D3");
+  auto at = [&](int plane, int i) { return planes[static_cast<std::size_t>(plane * 25 + i)]; };
+  // Black to move: own stones are Black's.
+  EXPECT_EQ(at(0, c3), 1.0f);
+  EXPECT_EQ(at(8, d3), 1.0f);
+  EXPECT_EQ(at(1, c3), 1.0f);  // one move ago C3 was there, D3 not yet
+  EXPECT_EQ(at(9, d3), 0.0f);
+  EXPECT_EQ(at(2, c3), 0.0f);  // two moves ago the board was empty
+  EXPECT_EQ(at(16, 0), 1.0f);  // Black to move
+}
+
+TEST(GoFeatures, CompactPlanesCountLibertiesAndMarkKoAndLastMoves) {
+  go::State s(5, go::default_rules(5), go::Features::kCompact);
+  for (const auto& [c, v] : std::vector<std::pair<go::Color, std::string>>{{kBlack, "C4"},
+                                                                           {kWhite, "D4"},
+                                                                           {kBlack, "B3"},
+                                                                           {kWhite, "E3"},
+                                                                           {kBlack, "C2"},
+                                                                           {kWhite, "D2"},
+                                                                           {kBlack, "A1"},
+                                                                           {kWhite, "C3"},
+                                                                           {kBlack, "D3"}})
+    s.play(c, vertex(s, v));  // Black takes the ko at C3
+  ASSERT_EQ(s.plane_shape().planes, 14);
+  std::vector<float> planes(static_cast<std::size_t>(s.plane_shape().size()));
+  s.encode(planes);
+  auto at = [&](int plane, const char* v) {
+    return planes[static_cast<std::size_t>(plane * 25 + *s.parse_action(v))];
+  };
+  // White to move. D3 (Black, one liberty) is an opponent stone in atari.
+  EXPECT_EQ(at(1, "D3"), 1.0f);
+  EXPECT_EQ(at(6, "D3"), 1.0f);
+  EXPECT_EQ(at(0, "D4"), 1.0f);
+  EXPECT_EQ(at(4, "D4"), 1.0f);  // D4 has two liberties (D5, E4)
+  EXPECT_EQ(at(5, "E3"), 0.0f);  // E3 has E4, E2: two as well
+  EXPECT_EQ(at(4, "E3"), 1.0f);
+  EXPECT_EQ(at(9, "C3"), 1.0f);   // the ko point, barred for White
+  EXPECT_EQ(at(10, "D3"), 1.0f);  // last move
+  EXPECT_EQ(at(11, "C3"), 1.0f);  // the move before
+  EXPECT_EQ(at(2, "C3"), 1.0f);   // empty
+  EXPECT_EQ(at(13, "A1"), 0.0f);  // White to move
+}
+
+TEST(GoOwnership, AGroupWithThreeEyesOwnsItsAreaInEveryPlayout) {
+  // Black's top group has three true eyes (A5, C5, E5): no playout can take
+  // it, so its stones and eyes are Black's in all of them.
+  auto s = go_position({".X.X.", "XXXXX", ".....", ".....", "....."}, kWhite);
+  Rng rng(3);
+  const auto own = go::estimate_ownership(s, 200, rng);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(own.black[static_cast<std::size_t>(i)], 1.0f) << i;
+  float black_total = 0;
+  for (int i = 0; i < 25; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_LE(own.black[k] + own.white[k], 1.0f + 1e-6f);
+    EXPECT_NEAR(own.balance(i), own.black[k] - own.white[k], 1e-6f);
+    black_total += own.black[k];
+  }
+  // Black to move second with ten points already safe: more than half.
+  EXPECT_GT(black_total, 12.5f);
+}
+
+TEST(GoPlayout, EndsWithTwoPassesAndOnlyEyesLeft) {
+  for (int size : {5, 9, 13, 19}) {
+    Rng rng(static_cast<std::uint64_t>(size));
+    for (int k = 0; k < 20; ++k) {
+      go::Board b(size);
+      b.playout(go::kBlack, rng, 3 * size * size);
+      ASSERT_TRUE(b.is_consistent());
+      // No legal non-eye move is left for either side.
+      EXPECT_EQ(b.random_move(go::kBlack, rng), go::kNoPoint);
+      EXPECT_EQ(b.random_move(go::kWhite, rng), go::kNoPoint);
+    }
+  }
+}
+
+TEST(GoPlayout, SameSeedSameGame) {
+  go::Board a(9), b(9);
+  Rng ra(77), rb(77);
+  EXPECT_EQ(a.playout(go::kBlack, ra, 243), b.playout(go::kBlack, rb, 243));
+  EXPECT_TRUE(a == b);
+}
+
+}  // namespace
+}  // namespace arbor

@@ -1,12 +1,17 @@
 // `arbor bench`: fixed workloads whose figures go into issue notes.
-//   arbor bench playouts [--size N] [--seconds S]   light playouts per second
+//   arbor bench                    the search signature workload
+//   arbor bench playouts           light Go playouts per second
+//   arbor bench threads            UCT playouts/s, 1 against 2 threads, side by side
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 
+#include "cli/bench_search.h"
 #include "cli/command.h"
 #include "cli/options.h"
+#include "engine/mcts.h"
+#include "engine/time_control.h"
 #include "games/go/state.h"
 
 namespace arbor::cli {
@@ -43,11 +48,132 @@ int run_playout_bench(const PlayoutBenchConfig& cfg) {
   return 0;
 }
 
+int run_signature_bench() {
+  const BenchResult r = run_search_bench();
+  std::printf("%-24s %10s %10s %8s %12s  %s\n", "position", "playouts", "nodes", "seconds",
+              "playouts/s", "best");
+  double seconds = 0;
+  long long playouts = 0;
+  for (const BenchLine& l : r.lines) {
+    std::printf("%-24s %10d %10u %8.3f %12.0f  %s\n", l.name.c_str(), l.playouts, l.nodes,
+                l.seconds, l.playouts / l.seconds, l.best.c_str());
+    seconds += l.seconds;
+    playouts += l.playouts;
+  }
+  std::printf("total: %lld playouts in %.3f s (%.0f playouts/s)\n", playouts, seconds,
+              static_cast<double>(playouts) / seconds);
+  std::printf("signature: %llu\n", static_cast<unsigned long long>(r.signature));
+  return 0;
+}
+
+struct ThreadBenchConfig {
+  int rounds = 5;
+  double seconds = 1.0;
+  int expand_visits = 8;
+};
+
+// UCT from the empty 9x9 board with 1 and then 2 threads, alternating, so
+// both see the same machine state; the median ratio is the figure.
+int run_thread_bench(const ThreadBenchConfig& cfg) {
+  std::vector<double> ratios;
+  std::printf("%-6s %16s %16s %8s\n", "round", "1 thread /s", "2 threads /s", "ratio");
+  for (int round = 0; round < cfg.rounds; ++round) {
+    double rate[2];
+    for (int t = 1; t <= 2; ++t) {
+      SearchConfig config;
+      config.threads = t;
+      config.expand_visits = cfg.expand_visits;
+      config.max_memory = std::size_t{2} << 30;
+      config.seed = static_cast<std::uint64_t>(round + 1);
+      Mcts<go::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
+      mcts.set_root(go::State(9));
+      SearchLimits limits;
+      limits.seconds = cfg.seconds;
+      const SearchSummary s = mcts.search(limits);
+      rate[t - 1] = s.playouts / s.seconds;
+    }
+    ratios.push_back(rate[1] / rate[0]);
+    std::printf("%-6d %16.0f %16.0f %8.3f\n", round + 1, rate[0], rate[1], ratios.back());
+  }
+  std::sort(ratios.begin(), ratios.end());
+  std::printf("median ratio (2 threads / 1 thread): %.3f\n", ratios[ratios.size() / 2]);
+  return 0;
+}
+
+struct TimeBenchConfig {
+  int moves = 500;
+  double main_time = 5.0;
+  double period = 1.0;
+  int stones = 10;
+  int threads = 2;
+};
+
+// Self-play on 9x9 under a Canadian clock: every move's wall time (tree
+// reuse, search, answer) against the budget the time manager gave it.
+int run_time_bench(const TimeBenchConfig& cfg) {
+  const TimeSettings settings{cfg.main_time, Overtime::kCanadian, cfg.period, cfg.stones, 0, false};
+  SearchConfig config;
+  config.threads = cfg.threads;
+  config.expand_visits = 8;
+  config.max_memory = std::size_t{1} << 30;
+  Mcts<go::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
+  double worst = -1e9, total_budget = 0, total_used = 0;
+  int moves = 0, games = 0, lost_on_time = 0;
+  while (moves < cfg.moves) {
+    go::State state(9);
+    Clock clocks[2] = {start_clock(settings), start_clock(settings)};
+    mcts.set_root(state);
+    ++games;
+    while (!state.is_terminal() && moves < cfg.moves) {
+      Clock& clock = clocks[state.to_move()];
+      const double budget = move_budget(settings, clock, state.ply(), 81);
+      const auto t0 = std::chrono::steady_clock::now();
+      SearchLimits limits;
+      limits.seconds = budget;
+      const SearchSummary s = mcts.search(limits);
+      const Action a = s.best_action();
+      mcts.advance(a);
+      const double used =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      worst = std::max(worst, used - budget);
+      total_budget += budget;
+      total_used += used;
+      if (!charge(settings, clock, used)) ++lost_on_time;
+      state.apply(a);
+      ++moves;
+    }
+  }
+  std::printf("%d moves in %d games, %d threads, clock %.0f s + %.0f s per %d stones\n", moves,
+              games, cfg.threads, cfg.main_time, cfg.period, cfg.stones);
+  std::printf("mean budget %.1f ms, mean used %.1f ms\n", 1000 * total_budget / moves,
+              1000 * total_used / moves);
+  std::printf("largest overrun of the budget: %.2f ms\n", 1000 * worst);
+  std::printf("lost on time: %d\n", lost_on_time);
+  return 0;
+}
+
 }  // namespace
 
 Command add_bench_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("bench", "Fixed benchmark workloads");
-  app->require_subcommand(1);
+  CLI::App* app =
+      parent.add_subcommand("bench", "Fixed benchmark workloads (default: the search signature)");
+  app->require_subcommand(0, 1);
+  CLI::App* timing =
+      app->add_subcommand("time", "Move times against their budgets under a real clock");
+  auto mcfg = std::make_shared<TimeBenchConfig>();
+  auto moptions = std::make_shared<Options>(*timing);
+  moptions->add("moves", &mcfg->moves, "Moves to play", 1, 1'000'000);
+  moptions->add("main-time", &mcfg->main_time, "Main time, seconds", 0.0, 86400.0);
+  moptions->add("period", &mcfg->period, "Canadian period, seconds", 0.01, 86400.0);
+  moptions->add("stones", &mcfg->stones, "Stones per period", 1, 1000);
+  moptions->add("threads", &mcfg->threads, "Search threads", 1, 256);
+  CLI::App* threads = app->add_subcommand("threads", "UCT playouts/s on 9x9, 1 against 2 threads");
+  auto tcfg = std::make_shared<ThreadBenchConfig>();
+  auto toptions = std::make_shared<Options>(*threads);
+  toptions->add("rounds", &tcfg->rounds, "Alternating rounds", 1, 1000);
+  toptions->add("seconds", &tcfg->seconds, "Seconds per run", 0.01, 3600.0);
+  toptions->add("expand-visits", &tcfg->expand_visits, "Visits before a leaf is expanded", 0,
+                1 << 20);
   CLI::App* playouts =
       app->add_subcommand("playouts", "Light Go playouts per second, 1 thread, no tree");
   auto cfg = std::make_shared<PlayoutBenchConfig>();
@@ -56,13 +182,26 @@ Command add_bench_command(CLI::App& parent) {
   options->add("seconds", &cfg->seconds, "Time per board size", 0.01, 3600.0);
   options->add("seed", &cfg->seed, "Seed of the playouts", 0,
                std::numeric_limits<std::int64_t>::max());
-  return {app, [cfg, options] {
-            options->resolve();
-            if (options->print_config_requested()) {
-              std::fputs(options->to_toml().c_str(), stdout);
-              return 0;
+  return {app, [=] {
+            if (timing->parsed()) {
+              moptions->resolve();
+              if (moptions->print_config_requested())
+                return std::fputs(moptions->to_toml().c_str(), stdout), 0;
+              return run_time_bench(*mcfg);
             }
-            return run_playout_bench(*cfg);
+            if (threads->parsed()) {
+              toptions->resolve();
+              if (toptions->print_config_requested())
+                return std::fputs(toptions->to_toml().c_str(), stdout), 0;
+              return run_thread_bench(*tcfg);
+            }
+            if (playouts->parsed()) {
+              options->resolve();
+              if (options->print_config_requested())
+                return std::fputs(options->to_toml().c_str(), stdout), 0;
+              return run_playout_bench(*cfg);
+            }
+            return run_signature_bench();
           }};
 }
 

@@ -6,8 +6,7 @@
 #include <string>
 
 #include "cli/command.h"
-#include "cli/options.h"
-#include "engine/mcts.h"
+#include "cli/engine_options.h"
 #include "games/go/state.h"
 #include "games/nim.h"
 #include "games/tictactoe.h"
@@ -20,10 +19,8 @@ struct PlayConfig {
   std::string game = "tictactoe";
   int size = 9;
   std::string human = "first";
-  int playouts = 20000;
-  std::int64_t seed = 1;
-  double c_uct = 1.4142135623730951;
-  int max_memory_mb = 512;
+  EngineSettings engine;
+  PlayConfig() { engine.playouts = 20000; }
 };
 
 template <Game S>
@@ -37,14 +34,8 @@ std::string player_name(const S& state, int player) {
 
 template <Game S>
 int play_loop(S state, const PlayConfig& cfg, std::istream& in, std::ostream& out) {
-  SearchConfig search;
-  search.rule = SelectionRule::kUcb1;
-  search.c_uct = static_cast<float>(cfg.c_uct);
-  search.max_memory = static_cast<std::size_t>(cfg.max_memory_mb) << 20;
-  search.seed = static_cast<std::uint64_t>(cfg.seed);
-  Mcts<S, RolloutEvaluator> mcts(search, RolloutEvaluator{});
+  auto engine = make_player<S>(cfg.engine);
   const int human = cfg.human == "first" ? 0 : cfg.human == "second" ? 1 : -1;
-
   while (!state.is_terminal()) {
     out << "\n" << state.to_string();
     Action action = kNoAction;
@@ -63,27 +54,20 @@ int play_loop(S state, const PlayConfig& cfg, std::istream& in, std::ostream& ou
       }
       action = *parsed;
     } else {
-      mcts.set_root(state);
-      const SearchSummary summary = mcts.search(cfg.playouts);
-      action = summary.best_action();
-      const ChildInfo& best = summary.children.front();
+      action = engine->choose(state);
       out << "arbor (" << player_name(state, state.to_move()) << ") plays "
-          << state.action_to_string(action) << "   [" << best.visits << " of " << cfg.playouts
-          << " playouts, win rate " << static_cast<int>(50.0f * (best.q + 1.0f)) << "%]\n";
+          << state.action_to_string(action);
+      const std::string info = engine->describe_last();
+      if (!info.empty()) out << "   [" << info << "]";
+      out << "\n";
     }
+    engine->observe(state, action);
     state.apply(action);
   }
   out << "\n" << state.to_string();
   const Returns r = state.returns();
-  if (r[0] == r[1]) {
-    out << "draw\n";
-  } else {
-    const int winner = r[0] > r[1] ? 0 : 1;
-    if (human >= 0)
-      out << (winner == human ? "you win\n" : "arbor wins\n");
-    else
-      out << player_name(state, winner) << " wins\n";
-  }
+  if (human >= 0 && r[0] != r[1]) out << (r[human] > 0 ? "you win" : "arbor wins") << ": ";
+  out << result_text(state) << "\n";
   return 0;
 }
 
@@ -96,13 +80,10 @@ Command add_play_command(CLI::App& parent) {
   options->add("game", &cfg->game, "Game to play", {"tictactoe", "nim", "go"});
   options->add("size", &cfg->size, "Board size (Go)", go::kMinSize, go::kMaxSize);
   options->add("human", &cfg->human, "Which side the human takes", {"first", "second", "none"});
-  options->add("playouts", &cfg->playouts, "Engine playouts per move", 1, 100'000'000);
-  options->add("seed", &cfg->seed, "Seed of the engine's random choices", 0,
-               std::numeric_limits<std::int64_t>::max());
-  options->add("c-uct", &cfg->c_uct, "UCB1 exploration constant", 0.0, 100.0);
-  options->add("max-memory-mb", &cfg->max_memory_mb, "Cap on the search tree, MiB", 1, 1 << 20);
+  add_engine_options(*options, cfg->engine, "");
   return {app, [cfg, options] {
             options->resolve();
+            check_engine_settings(cfg->engine, "");
             if (options->print_config_requested()) {
               std::cout << options->to_toml();
               return 0;

@@ -1,15 +1,24 @@
 // The MCTS core shared by every search in Arbor: selection (UCB1 or PUCT),
-// expansion into the node arena, leaf evaluation through an Evaluator, and
-// backup of one value per player. Templated on the game, so the playout loop
-// has no virtual calls.
+// expansion into the node arena, leaf evaluation through an Evaluator,
+// backup of one value per player, the MCTS-solver, root noise, tree reuse,
+// and several threads on one tree with virtual loss.
 //
-// Not thread-safe: one Mcts is driven by one thread at a time.
+// Templated on the game, so the playout loop has no virtual calls.
+//
+// Thread-safety: search() runs config.threads workers on the tree and
+// returns when all have stopped; every other member is for one caller
+// thread between searches. The evaluator is shared by the workers and must
+// be safe to call from several threads (rollouts and the uniform evaluator
+// hold no state; a network evaluator batches behind a queue).
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/check.h"
@@ -25,13 +34,21 @@ struct ChildInfo {
   int visits = 0;
   float q = 0.0f;  // mean value for the player to move at the root, in [-1, 1]
   float prior = 0.0f;
+  float lcb = -1.0f;  // 95% lower confidence bound of q
+  int proven = 0;     // +1 a proven win for the root player, -1 a proven loss
 };
 
 struct SearchSummary {
   int playouts = 0;  // playouts run by the last call
+  double seconds = 0.0;
   std::uint32_t nodes = 0;
   bool arena_full = false;
-  std::vector<ChildInfo> children;  // root children, most visited first
+  float root_q = 0.0f;  // for the player to move at the root
+  int root_proven = 0;  // +1 the root player wins with best play, -1 loses
+  // Root children, best first: proven wins, then by visits (then Q); proven
+  // losses last.
+  std::vector<ChildInfo> children;
+  std::vector<Action> pv;  // principal variation, by visits
   Action best_action() const { return children.empty() ? kNoAction : children.front().action; }
 };
 
@@ -45,6 +62,16 @@ class Mcts {
         rng_(config.seed) {
     const std::string problem = config_.validate();
     ARBOR_CHECK_EQ(problem, std::string{});
+    for (int t = 0; t < config_.threads; ++t) workers_.push_back(Worker{worker_rng(t)});
+  }
+
+  // Back to the state of a new Mcts (random generators included) at
+  // `state`: a cleared search repeats a fresh one exactly.
+  void clear(const S& state) {
+    rng_.reseed(config_.seed);
+    for (int t = 0; t < config_.threads; ++t)
+      workers_[static_cast<std::size_t>(t)].rng = worker_rng(t);
+    set_root(state);
   }
 
   // Start a fresh tree at `state`.
@@ -53,109 +80,289 @@ class Mcts {
     root_state_ = state;
     root_ = arena_.allocate(1);
     ARBOR_CHECK_NE(root_, NodeArena::kFull);
-    arena_full_ = false;
+    arena_full_.store(false);
+    root_noised_ = false;
+  }
+
+  // Tree reuse: the child reached by `action` becomes the root, keeping its
+  // subtree (compacted to the front of the arena). Returns false when there
+  // was nothing to keep (the tree starts afresh at the new position).
+  bool advance(Action action) {
+    S next = root_state_;
+    ARBOR_CHECK(next.is_legal(action));
+    next.apply(action);
+    const Node& root = arena_[root_];
+    std::uint32_t child = NodeArena::kFull;
+    if (root.expanded())
+      for (std::uint32_t i = 0; i < root.num_children; ++i)
+        if (arena_[root.first_child + i].action == action) child = root.first_child + i;
+    if (child == NodeArena::kFull || !compact_into_root(child)) {
+      set_root(next);
+      return false;
+    }
+    root_state_ = next;
+    root_noised_ = false;
+    arena_full_.store(false);
+    return true;
   }
 
   const S& root_state() const { return root_state_; }
+  const Node& root() const { return arena_[root_]; }
+  const NodeArena& arena() const { return arena_; }
+  const SearchConfig& config() const { return config_; }
 
-  SearchSummary search(int playouts) {
+  SearchSummary search(const SearchLimits& limits) {
     ARBOR_CHECK(root_ != NodeArena::kFull);
-    for (int i = 0; i < playouts; ++i) playout();
-    return summary(playouts);
-  }
-
-  SearchSummary summary(int playouts = 0) const {
-    SearchSummary s;
-    s.playouts = playouts;
-    s.nodes = arena_.used();
-    s.arena_full = arena_full_;
-    const Node& root = arena_[root_];
-    if (!root.expanded()) return s;
-    for (std::uint32_t i = 0; i < root.num_children; ++i) {
-      const Node& c = arena_[root.first_child + i];
-      s.children.push_back({c.action, c.visits.load(), c.mean_value(), c.prior});
+    const auto start = std::chrono::steady_clock::now();
+    prepare_root();
+    // The playout budget is claimed in small chunks, and completions are
+    // counted per worker: one shared counter touched by every playout costs
+    // two-thread scaling measurably.
+    std::atomic<int> claimed{0};
+    constexpr int kChunk = 16;
+    auto work = [&](Worker& w) {
+      w.completed = 0;
+      int budget = 0;
+      while (true) {
+        if (limits.stop != nullptr && limits.stop->load(std::memory_order_relaxed)) break;
+        // The root's cache line is the busiest in the tree: look at it now and then.
+        if (limits.stop_when_proven && config_.solver && (w.completed & 7) == 0 &&
+            arena_[root_].proven.load(std::memory_order_relaxed) != 0)
+          break;
+        if (limits.seconds > 0 &&
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+                limits.seconds)
+          break;
+        if (limits.playouts > 0 && budget == 0) {
+          const int first = claimed.fetch_add(kChunk, std::memory_order_relaxed);
+          budget = std::clamp(limits.playouts - first, 0, kChunk);
+          if (budget == 0) break;
+        }
+        playout(w);
+        ++w.completed;
+        if (limits.playouts > 0) --budget;
+      }
+    };
+    if (config_.threads == 1) {
+      work(workers_[0]);
+    } else {
+      std::vector<std::thread> threads;
+      for (int t = 1; t < config_.threads; ++t)
+        threads.emplace_back(work, std::ref(workers_[static_cast<std::size_t>(t)]));
+      work(workers_[0]);
+      for (auto& t : threads) t.join();
     }
-    std::stable_sort(s.children.begin(), s.children.end(),
-                     [](const ChildInfo& a, const ChildInfo& b) {
-                       return a.visits != b.visits ? a.visits > b.visits : a.q > b.q;
-                     });
+    int completed = 0;
+    for (const Worker& w : workers_) completed += w.completed;
+    SearchSummary s = summary();
+    s.playouts = completed;
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return s;
   }
 
-  const Node& root() const { return arena_[root_]; }
-  const NodeArena& arena() const { return arena_; }
+  SearchSummary search(int playouts) {
+    SearchLimits limits;
+    limits.playouts = playouts;
+    limits.stop_when_proven = false;
+    return search(limits);
+  }
+
+  SearchSummary summary() const {
+    SearchSummary s;
+    s.nodes = arena_.used();
+    s.arena_full = arena_full_.load();
+    const Node& root = arena_[root_];
+    s.root_q = -root.mean_value();
+    s.root_proven = -root.proven.load();
+    if (!root.expanded()) return s;
+    for (std::uint32_t i = 0; i < root.num_children; ++i) {
+      const Node& c = arena_[root.first_child + i];
+      ChildInfo info{static_cast<Action>(c.action),
+                     c.visits(),
+                     c.mean_value(),
+                     c.prior,
+                     -1.0f,
+                     c.proven.load()};
+      if (info.visits > 0) {
+        const float w = 0.5f * (info.q + 1.0f);
+        const float half =
+            1.96f * std::sqrt(std::max(w * (1.0f - w), 1e-4f) / static_cast<float>(info.visits));
+        info.lcb = 2.0f * (w - half) - 1.0f;
+      }
+      s.children.push_back(info);
+    }
+    std::stable_sort(s.children.begin(), s.children.end(),
+                     [](const ChildInfo& a, const ChildInfo& b) {
+                       if (a.proven != b.proven) return a.proven > b.proven;
+                       return a.visits != b.visits ? a.visits > b.visits : a.q > b.q;
+                     });
+    for (std::uint32_t index = root_; s.pv.size() < 64;) {
+      const Node& n = arena_[index];
+      if (!n.expanded() || n.num_children == 0) break;
+      std::uint32_t best = n.first_child;
+      for (std::uint32_t i = 1; i < n.num_children; ++i)
+        if (arena_[n.first_child + i].visits() > arena_[best].visits()) best = n.first_child + i;
+      if (arena_[best].visits() == 0) break;
+      s.pv.push_back(arena_[best].action);
+      index = best;
+    }
+    return s;
+  }
+
+  // The root's visit distribution over all num_actions() actions (the
+  // self-play policy target pi).
+  std::vector<float> visit_policy() const {
+    std::vector<float> pi(static_cast<std::size_t>(root_state_.num_actions()), 0.0f);
+    const Node& root = arena_[root_];
+    float total = 0;
+    for (std::uint32_t i = 0; root.expanded() && i < root.num_children; ++i) {
+      const Node& c = arena_[root.first_child + i];
+      pi[static_cast<std::size_t>(c.action)] = static_cast<float>(c.visits());
+      total += static_cast<float>(c.visits());
+    }
+    if (total > 0)
+      for (float& p : pi) p /= total;
+    return pi;
+  }
+
+  // The move to play: the best by visits (proven wins first) at temperature
+  // 0, otherwise sampled with probability proportional to N^(1/temperature).
+  Action choose_action(float temperature, Rng& rng) const {
+    const SearchSummary s = summary();
+    if (s.children.empty()) return kNoAction;
+    if (temperature <= 1e-3f || s.children.front().proven > 0) return s.best_action();
+    std::vector<double> weights;
+    double total = 0;
+    for (const ChildInfo& c : s.children) {
+      const double w =
+          c.proven < 0 ? 0.0 : std::pow(static_cast<double>(c.visits), 1.0 / temperature);
+      weights.push_back(w);
+      total += w;
+    }
+    if (!(total > 0)) return s.best_action();
+    double x = rng.uniform_double() * total;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+      x -= weights[i];
+      if (x < 0) return s.children[i].action;
+    }
+    return s.children.back().action;
+  }
 
  private:
+  Rng worker_rng(int t) const {
+    return Rng(config_.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(t) + 1);
+  }
+
   struct Step {
     std::uint32_t node;
     int mover;  // the player who chose this node
   };
+  struct Worker {
+    Rng rng;
+    std::vector<Step> path{};
+    std::vector<float> priors{};
+    ActionList actions{};
+    int completed = 0;
+  };
 
-  void playout() {
+  // Undoes the virtual loss of a descent that did not reach its backup
+  // (an exception in an evaluator); backup() disarms it.
+  class VirtualLossGuard {
+   public:
+    VirtualLossGuard(NodeArena& arena, std::vector<Step>& path) : arena_(arena), path_(path) {}
+    ~VirtualLossGuard() {
+      if (!armed_) return;
+      for (std::size_t i = 1; i < path_.size(); ++i)
+        arena_[path_[i].node].virtual_loss.fetch_sub(1, std::memory_order_relaxed);
+    }
+    void disarm() { armed_ = false; }
+    VirtualLossGuard(const VirtualLossGuard&) = delete;
+    VirtualLossGuard& operator=(const VirtualLossGuard&) = delete;
+
+   private:
+    NodeArena& arena_;
+    std::vector<Step>& path_;
+    bool armed_ = true;
+  };
+
+  void playout(Worker& w) {
     S state = root_state_;
-    path_.clear();
-    path_.push_back({root_, 1 - state.to_move()});
+    w.path.clear();
+    w.path.push_back({root_, 1 - state.to_move()});
+    VirtualLossGuard guard(arena_, w.path);
     std::uint32_t index = root_;
     Returns value{};
     while (true) {
       Node& node = arena_[index];
+      const int mover = w.path.back().mover;
       if (state.is_terminal()) {
         value = state.returns();
+        if (config_.solver && value[mover] != 0.0f)
+          node.proven.store(value[mover] > 0 ? 1 : -1, std::memory_order_relaxed);
+        break;
+      }
+      if (const int proven = node.proven.load(std::memory_order_relaxed);
+          proven != 0 && index != root_) {
+        value[mover] = static_cast<float>(proven);
+        value[1 - mover] = static_cast<float>(-proven);
         break;
       }
       if (!node.expanded()) {
-        const bool wants_expansion =
-            index == root_ || node.visits.load(std::memory_order_relaxed) >= config_.expand_visits;
-        if (wants_expansion) {
-          if constexpr (E::kGivesPriors) {
-            if (expand(node, state, &value)) break;
-          } else {
-            if (expand(node, state, nullptr)) continue;
-          }
+        if (try_expand(node, index, state, w, &value)) {
+          if constexpr (E::kGivesPriors) break;  // the evaluation came with the expansion
+          continue;
         }
-        state.legal_actions(actions_);
-        value = evaluator_.evaluate(state, actions_, std::span<float>{}, rng_);
+        state.legal_actions(w.actions);
+        value = evaluator_.evaluate(state, w.actions, std::span<float>{}, w.rng);
         break;
       }
-      const int mover = state.to_move();
+      const int to_move = state.to_move();
       index = select_child(node);
-      state.apply(arena_[index].action);
-      path_.push_back({index, mover});
+      arena_[index].virtual_loss.fetch_add(1, std::memory_order_relaxed);
+      state.apply(static_cast<Action>(arena_[index].action));
+      w.path.push_back({index, to_move});
     }
-    for (const Step& step : path_) {
-      Node& n = arena_[step.node];
-      n.visits.fetch_add(1, std::memory_order_relaxed);
-      n.value_sum.fetch_add(value[step.mover], std::memory_order_relaxed);
-    }
+    backup(w.path, value);
+    guard.disarm();
   }
 
-  // Creates the children of `node`. With a priors-giving evaluator the leaf
-  // value is stored in *value. Returns false when the arena is full.
-  bool expand(Node& node, const S& state, Returns* value) {
-    state.legal_actions(actions_);
-    const auto count = static_cast<std::uint32_t>(actions_.size());
+  // Expands `node` if the rules say so and no other thread is on it.
+  // Returns true when this thread expanded it.
+  bool try_expand(Node& node, std::uint32_t index, const S& state, Worker& w, Returns* value) {
+    const bool wants = index == root_ || node.visits() >= config_.expand_visits;
+    if (!wants) return false;
+    std::uint8_t expected = Node::kLeaf;
+    if (!node.expand_state.compare_exchange_strong(expected, Node::kExpanding,
+                                                   std::memory_order_acq_rel)) {
+      if constexpr (E::kGivesPriors) {
+        // Another thread evaluates this node; its priors are worth waiting for.
+        while (node.expand_state.load(std::memory_order_acquire) == Node::kExpanding)
+          std::this_thread::yield();
+      }
+      return false;  // a rollout from here meanwhile is as good as any
+    }
+    state.legal_actions(w.actions);
+    const auto count = static_cast<std::uint32_t>(w.actions.size());
     const std::uint32_t first = arena_.allocate(count);
     if (first == NodeArena::kFull) {
-      if (!arena_full_) {
-        log::warn("search: node arena full (" + std::to_string(arena_.bytes_used() >> 20) +
-                  " MiB); the tree stops growing");
-        arena_full_ = true;
-      }
+      report_full();
+      node.expand_state.store(Node::kLeaf, std::memory_order_release);
       return false;
     }
-    priors_.resize(count);
-    if (value != nullptr) {
-      *value = evaluator_.evaluate(state, actions_, std::span<float>(priors_.data(), count), rng_);
+    w.priors.resize(count);
+    if constexpr (E::kGivesPriors) {
+      *value =
+          evaluator_.evaluate(state, w.actions, std::span<float>(w.priors.data(), count), w.rng);
     } else {
       // Unvisited children are tried in random order, not move-generator order.
       for (std::uint32_t i = count; i > 1; --i)
-        std::swap(actions_[i - 1], actions_[rng_.uniform(i)]);
-      std::fill(priors_.begin(), priors_.end(), count ? 1.0f / static_cast<float>(count) : 0.0f);
+        std::swap(w.actions[i - 1], w.actions[w.rng.uniform(i)]);
+      std::fill(w.priors.begin(), w.priors.end(), count ? 1.0f / static_cast<float>(count) : 0.0f);
     }
     for (std::uint32_t i = 0; i < count; ++i) {
       Node& c = arena_[first + i];
-      c.action = actions_[i];
-      c.prior = priors_[i];
+      c.action = static_cast<std::int16_t>(w.actions[i]);
+      c.prior = w.priors[i];
     }
     node.first_child = first;
     node.num_children = static_cast<std::uint16_t>(count);
@@ -163,34 +370,142 @@ class Mcts {
     return true;
   }
 
+  void backup(const std::vector<Step>& path, const Returns& value) {
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      Node& n = arena_[path[i].node];
+      n.add_visit(value[path[i].mover]);
+      if (i > 0) n.virtual_loss.fetch_sub(1, std::memory_order_relaxed);
+    }
+    if (!config_.solver) return;
+    // A proof moves up while it changes something: a child that wins for
+    // its chooser makes the parent lost for the parent's chooser; children
+    // that all lose make the parent won.
+    for (std::size_t i = path.size() - 1; i > 0; --i) {
+      const Node& child = arena_[path[i].node];
+      Node& parent = arena_[path[i - 1].node];
+      const int c = child.proven.load(std::memory_order_relaxed);
+      if (c == 0 || parent.proven.load(std::memory_order_relaxed) != 0) break;
+      if (c > 0) {
+        parent.proven.store(-1, std::memory_order_relaxed);
+        continue;
+      }
+      bool all_lose = parent.expanded();
+      for (std::uint32_t k = 0; all_lose && k < parent.num_children; ++k)
+        all_lose = arena_[parent.first_child + k].proven.load(std::memory_order_relaxed) < 0;
+      if (!all_lose) break;
+      parent.proven.store(1, std::memory_order_relaxed);
+    }
+  }
+
   std::uint32_t select_child(const Node& node) const {
-    const int parent_visits = std::max(1, node.visits.load(std::memory_order_relaxed));
+    const int parent_visits = std::max(
+        1, node.visits() + static_cast<int>(node.virtual_loss.load(std::memory_order_relaxed)));
     std::uint32_t best = node.first_child;
     float best_score = -std::numeric_limits<float>::infinity();
-    if (config_.rule == SelectionRule::kUcb1) {
-      const float log_n = std::log(static_cast<float>(parent_visits));
-      for (std::uint32_t i = 0; i < node.num_children; ++i) {
-        const Node& c = arena_[node.first_child + i];
-        const int n = c.visits.load(std::memory_order_relaxed);
-        if (n == 0) return node.first_child + i;
-        const float q01 = 0.5f * (c.mean_value() + 1.0f);
-        const float score = q01 + config_.c_uct * std::sqrt(log_n / static_cast<float>(n));
-        if (score > best_score) best_score = score, best = node.first_child + i;
-      }
-      return best;
-    }
-    // PUCT. The parent's Q is from the view of its own chooser; its children
-    // are chosen by the other player, hence the minus sign.
-    const float fpu = -node.mean_value() - config_.fpu_reduction;
+    const bool ucb = config_.rule == SelectionRule::kUcb1;
+    const float log_n = std::log(static_cast<float>(parent_visits));
     const float sqrt_n = std::sqrt(static_cast<float>(parent_visits));
+    // Q of unvisited children under PUCT. The parent's value is from its own
+    // chooser's view; its children are chosen by the other player.
+    const float fpu =
+        config_.first_play == FirstPlay::kLoss ? -1.0f : -node.mean_value() - config_.fpu_reduction;
     for (std::uint32_t i = 0; i < node.num_children; ++i) {
-      const Node& c = arena_[node.first_child + i];
-      const int n = c.visits.load(std::memory_order_relaxed);
-      const float q = n > 0 ? c.mean_value() : fpu;
-      const float score = q + config_.c_puct * c.prior * sqrt_n / static_cast<float>(1 + n);
-      if (score > best_score) best_score = score, best = node.first_child + i;
+      const std::uint32_t ci = node.first_child + i;
+      const Node& c = arena_[ci];
+      const int proven = c.proven.load(std::memory_order_relaxed);
+      if (proven > 0 && config_.solver) return ci;  // a proven win needs no more thought
+      const int vl = c.virtual_loss.load(std::memory_order_relaxed);
+      const std::uint64_t word = c.stats.load(std::memory_order_relaxed);
+      const int n = Node::visits_of(word) + vl;
+      const float sum = Node::sum_of(word) - static_cast<float>(vl);
+      float score;
+      if (ucb) {
+        if (n == 0) return ci;
+        const float q01 = 0.5f * (sum / static_cast<float>(n) + 1.0f);
+        score = q01 + config_.c_uct * std::sqrt(log_n / static_cast<float>(n));
+      } else {
+        const float q = n > 0 ? sum / static_cast<float>(n) : fpu;
+        score = q + config_.c_puct * c.prior * sqrt_n / static_cast<float>(1 + n);
+      }
+      // Proven losses are kept only as a last resort.
+      if (proven < 0 && config_.solver) score -= 1e6f;
+      if (score > best_score) best_score = score, best = ci;
     }
     return best;
+  }
+
+  void prepare_root() {
+    if (config_.dirichlet_epsilon <= 0.0f || root_noised_) return;
+    Node& root = arena_[root_];
+    if (!root.expanded()) {
+      // Expand now so the noise lands on the first playouts too.
+      Returns ignored{};
+      if (!try_expand(root, root_, root_state_, workers_[0], &ignored)) return;
+    }
+    const std::uint32_t k = root.num_children;
+    if (k == 0) return;
+    const float alpha =
+        config_.dirichlet_alpha > 0.0f ? config_.dirichlet_alpha : 10.0f / static_cast<float>(k);
+    std::gamma_distribution<float> gamma(alpha, 1.0f);
+    std::vector<float> noise(k);
+    float total = 0;
+    for (float& x : noise) total += (x = gamma(rng_));
+    if (!(total > 0)) return;
+    for (std::uint32_t i = 0; i < k; ++i) {
+      Node& c = arena_[root.first_child + i];
+      c.prior = (1.0f - config_.dirichlet_epsilon) * c.prior +
+                config_.dirichlet_epsilon * noise[i] / total;
+    }
+    root_noised_ = true;
+  }
+
+  // Copies the subtree under `child` (breadth first) to the free end of the
+  // arena, then moves it to the front. Needs free room for the subtree;
+  // without it the tree is dropped.
+  bool compact_into_root(std::uint32_t child) {
+    const std::uint32_t start = arena_.allocate(1);
+    if (start == NodeArena::kFull) return false;
+    copy_node(arena_[start], arena_[child]);
+    for (std::uint32_t next = start; next < arena_.used(); ++next) {
+      Node& n = arena_[next];
+      if (n.expand_state.load() != Node::kExpanded) {
+        n.expand_state.store(Node::kLeaf);
+        n.num_children = 0;
+        continue;
+      }
+      const std::uint32_t block = arena_.allocate(n.num_children);
+      if (block == NodeArena::kFull) return false;
+      for (std::uint32_t i = 0; i < n.num_children; ++i)
+        copy_node(arena_[block + i], arena_[n.first_child + i]);
+      n.first_child = block;
+    }
+    const std::uint32_t count = arena_.used() - start;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      copy_node(arena_[i], arena_[start + i]);  // forward copy: the target lies below
+      arena_[i].first_child -= arena_[i].num_children ? start : 0;
+    }
+    arena_.truncate(count);
+    root_ = 0;
+    return true;
+  }
+
+  static void copy_node(Node& to, const Node& from) {
+    to.stats.store(from.stats.load());
+    to.prior = from.prior;
+    to.first_child = from.first_child;
+    to.action = from.action;
+    to.num_children = from.num_children;
+    to.virtual_loss.store(0);
+    to.expand_state.store(from.expand_state.load());
+    to.proven.store(from.proven.load());
+  }
+
+  void report_full() {
+    bool expected = false;
+    if (arena_full_.compare_exchange_strong(expected, true)) {
+      log::warn("search: node arena full (" + std::to_string(arena_.bytes_used() >> 20) +
+                " MiB); the tree stops growing");
+    }
   }
 
   SearchConfig config_;
@@ -199,11 +514,9 @@ class Mcts {
   Rng rng_;
   S root_state_{};
   std::uint32_t root_ = NodeArena::kFull;
-  bool arena_full_ = false;
-  // Reused across playouts so the loop does not allocate.
-  std::vector<Step> path_;
-  std::vector<float> priors_;
-  ActionList actions_;
+  std::atomic<bool> arena_full_{false};
+  bool root_noised_ = false;
+  std::vector<Worker> workers_;
 };
 
 }  // namespace arbor

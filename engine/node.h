@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -17,28 +18,55 @@
 namespace arbor {
 
 struct Node {
-  // Sum of backed-up values from the view of the player who chose this node.
-  std::atomic<float> value_sum{0.0f};
-  std::atomic<std::int32_t> visits{0};
+  // Visits (low half) and the sum of backed-up values from the view of the
+  // player who chose this node (high half, float bits), in one word so a
+  // backup is one atomic update and readers see a matching pair.
+  std::atomic<std::uint64_t> stats{0};
   float prior = 0.0f;
   std::uint32_t first_child = 0;
-  Action action = kNoAction;
+  std::int16_t action = static_cast<std::int16_t>(kNoAction);
   std::uint16_t num_children = 0;
+  // Playouts now below this node (each counts as a loss while in flight),
+  // so threads spread over the tree instead of following each other.
+  std::atomic<std::uint16_t> virtual_loss{0};
   // kLeaf -> kExpanding (one thread owns it) -> kExpanded.
   std::atomic<std::uint8_t> expand_state{0};
-  std::int8_t reserved = 0;
+  // MCTS-solver: +1 the chooser of this node wins with best play, -1 loses,
+  // 0 unknown.
+  std::atomic<std::int8_t> proven{0};
 
   static constexpr std::uint8_t kLeaf = 0;
   static constexpr std::uint8_t kExpanding = 1;
   static constexpr std::uint8_t kExpanded = 2;
 
   bool expanded() const { return expand_state.load(std::memory_order_acquire) == kExpanded; }
+
+  static int visits_of(std::uint64_t word) { return static_cast<std::int32_t>(word & 0xFFFFFFFFu); }
+  static float sum_of(std::uint64_t word) {
+    return std::bit_cast<float>(static_cast<std::uint32_t>(word >> 32));
+  }
+  static std::uint64_t pack(int visits, float sum) {
+    return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(sum)) << 32) |
+           static_cast<std::uint32_t>(visits);
+  }
+
+  int visits() const { return visits_of(stats.load(std::memory_order_relaxed)); }
+  float value_sum() const { return sum_of(stats.load(std::memory_order_relaxed)); }
   float mean_value() const {
-    const int n = visits.load(std::memory_order_relaxed);
-    return n > 0 ? value_sum.load(std::memory_order_relaxed) / static_cast<float>(n) : 0.0f;
+    const std::uint64_t w = stats.load(std::memory_order_relaxed);
+    const int n = visits_of(w);
+    return n > 0 ? sum_of(w) / static_cast<float>(n) : 0.0f;
+  }
+  // One more visit with value v.
+  void add_visit(float v) {
+    std::uint64_t old = stats.load(std::memory_order_relaxed);
+    while (!stats.compare_exchange_weak(old, pack(visits_of(old) + 1, sum_of(old) + v),
+                                        std::memory_order_relaxed)) {
+    }
   }
 };
 static_assert(sizeof(Node) == 24, "Node size is part of the memory contract");
+static_assert(kMaxActions <= 32767, "actions are stored as int16");
 
 // A bump arena with a hard cap. allocate() fails (returns kFull) instead of
 // growing: the search then stops expanding and says so. The storage is
@@ -68,6 +96,8 @@ class NodeArena {
 
   // Forget every node; the memory stays reserved. Not thread-safe.
   void clear() { used_.store(0); }
+  // Keep only nodes [0, count) (after a compaction). Not thread-safe.
+  void truncate(std::uint32_t count) { used_.store(count); }
 
   Node& operator[](std::uint32_t i) { return nodes_[i]; }
   const Node& operator[](std::uint32_t i) const { return nodes_[i]; }

@@ -2,6 +2,7 @@
 // read from the user (cli/), and in validate() for programmatic use.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -10,18 +11,30 @@ namespace arbor {
 
 enum class SelectionRule { kUcb1, kPuct };
 
+// Value of an unvisited child under PUCT (first-play urgency).
+enum class FirstPlay {
+  kParentMinus,  // the parent's Q minus fpu_reduction (Leela Zero, KataGo)
+  kLoss,         // -1: try what the prior favours, and little else
+};
+
 struct SearchConfig {
   SelectionRule rule = SelectionRule::kUcb1;
   // UCB1 exploration on values mapped to [0, 1]: sqrt(2) is the textbook
   // constant for rewards in that range.
   float c_uct = 1.41421356f;
   float c_puct = 1.5f;
+  FirstPlay first_play = FirstPlay::kParentMinus;
+  float fpu_reduction = 0.25f;
   // A leaf is expanded once it has been visited this many times (the root
   // always is). Rollout searches save memory with a few visits first.
   int expand_visits = 1;
-  // First-play urgency for PUCT: unvisited children are valued at the
-  // parent's Q minus this (a value of 2 or more means "init to loss").
-  float fpu_reduction = 0.25f;
+  // Dirichlet noise mixed into the root priors (self-play): epsilon 0 turns
+  // it off; alpha 0 means 10 / (number of legal moves).
+  float dirichlet_epsilon = 0.0f;
+  float dirichlet_alpha = 0.0f;
+  // MCTS-solver: prove wins and losses from terminal states upwards.
+  bool solver = true;
+  int threads = 1;
   std::size_t max_memory = std::size_t{1} << 30;
   std::uint64_t seed = 1;
 
@@ -33,8 +46,22 @@ inline std::string SearchConfig::validate() const {
   if (!(c_uct >= 0.0f)) return "c_uct must be >= 0";
   if (!(c_puct >= 0.0f)) return "c_puct must be >= 0";
   if (expand_visits < 0) return "expand_visits must be >= 0";
+  if (!(dirichlet_epsilon >= 0.0f && dirichlet_epsilon <= 1.0f))
+    return "dirichlet_epsilon must be in [0, 1]";
+  if (!(dirichlet_alpha >= 0.0f)) return "dirichlet_alpha must be >= 0";
+  if (threads < 1 || threads > 256) return "threads must be in [1, 256]";
   if (max_memory < 1024) return "max_memory must be at least 1 KiB";
   return {};
 }
+
+// When a search stops. Whichever limit is reached first ends it.
+struct SearchLimits {
+  int playouts = 0;      // new playouts in this call; 0: no limit
+  double seconds = 0.0;  // wall time; 0: no limit
+  // Polled between playouts (GTP analysis stops on the next input line).
+  const std::atomic<bool>* stop = nullptr;
+  // Stop as soon as the root's best move is a proven win.
+  bool stop_when_proven = true;
+};
 
 }  // namespace arbor

@@ -1,3 +1,5 @@
 arbor_test(cli_test cli_test.cpp ../support/process.cpp)
 target_compile_definitions(cli_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>")
 add_dependencies(cli_test arbor)
+arbor_test(cli_bench_signature_test bench_signature_test.cpp)
+target_link_libraries(cli_bench_signature_test PRIVATE arbor_cli_lib)

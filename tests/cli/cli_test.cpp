@@ -56,9 +56,12 @@ TEST(Cli, BadFlagsExitTwo) {
 }
 
 TEST(Cli, OutOfRangeValueNamesTheKey) {
-  const auto r = run_process({kArbor, "play", "--playouts", "0"});
+  const auto r = run_process({kArbor, "play", "--playouts", "-3"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("playouts: 0 is out of range"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("playouts: -3 is out of range"), std::string::npos) << r.err;
+  const auto never = run_process({kArbor, "play", "--playouts", "0"});
+  EXPECT_EQ(never.exit_code, 2);
+  EXPECT_NE(never.err.find("playouts and seconds are both 0"), std::string::npos) << never.err;
   const auto c = run_process({kArbor, "play", "--game", "chess"});
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find("game: 'chess' is not one of"), std::string::npos) << c.err;
@@ -121,6 +124,31 @@ TEST(Cli, EngineAgainstItselfDrawsTicTacToe) {
   const auto r = run_process({kArbor, "play", "--human", "none", "--playouts", "20000"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("draw"), std::string::npos) << r.out;
+}
+
+TEST(Cli, UctBeatsRandomGoInADuel) {
+  // The CI-sized version of the 20-game acceptance match (see the note).
+  const auto r = run_process(
+      {kArbor, "duel", "--game", "go", "--size", "9", "--games", "2", "--a-playouts", "300"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2.0 of 2"), std::string::npos) << r.out;
+}
+
+TEST(Cli, PlaysGoInTheTerminal) {
+  const auto r = run_process(
+      {kArbor, "play", "--game", "go", "--size", "9", "--playouts", "200", "--human", "second"},
+      "E5\nZ9\npass\nquit\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("arbor (Black) plays"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a legal move: 'Z9'"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BenchPrintsASignature) {
+  const auto r = run_process({kArbor, "bench"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\nsignature: "), std::string::npos) << r.out;
+  const auto again = run_process({kArbor, "bench"});
+  EXPECT_EQ(r.out.substr(r.out.find("signature")), again.out.substr(again.out.find("signature")));
 }
 
 TEST(Cli, EndOfInputEndsTheGameCleanly) {

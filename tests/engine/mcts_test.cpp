@@ -15,13 +15,13 @@ void check_counts(const NodeArena& arena, std::uint32_t index, int* checked) {
   if (!n.expanded()) return;
   int sum = 0;
   for (std::uint32_t i = 0; i < n.num_children; ++i) {
-    sum += arena[n.first_child + i].visits.load();
+    sum += arena[n.first_child + i].visits();
     check_counts(arena, n.first_child + i, checked);
   }
   // With expand_visits = 1 one playout stops at a node before it is
   // expanded; the root is expanded on the first, which goes on down.
   const int stopped = index == 0 ? 0 : 1;
-  EXPECT_EQ(sum, n.visits.load() - stopped);
+  EXPECT_EQ(sum, n.visits() - stopped);
   ++*checked;
 }
 
@@ -31,7 +31,7 @@ TEST(Mcts, RootVisitsEqualPlayoutsAndChildrenAddUp) {
   Mcts<tictactoe::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
   mcts.set_root(tictactoe::State{});
   const auto summary = mcts.search(5000);
-  EXPECT_EQ(mcts.root().visits.load(), 5000);
+  EXPECT_EQ(mcts.root().visits(), 5000);
   int total = 0;
   for (const auto& c : summary.children) total += c.visits;
   EXPECT_EQ(total, 5000);
@@ -65,7 +65,7 @@ TEST(Mcts, MemoryCapHoldsAndSearchRunsToItsBudget) {
   const auto summary = mcts.search(20000);
   EXPECT_TRUE(summary.arena_full);
   EXPECT_LE(summary.nodes, 200u);
-  EXPECT_EQ(mcts.root().visits.load(), 20000);
+  EXPECT_EQ(mcts.root().visits(), 20000);
   // A full arena still gives a sensible move: tic-tac-toe's first move
   // draws anywhere, so only check it is legal and well visited.
   EXPECT_TRUE(tictactoe::State{}.is_legal(summary.best_action()));

@@ -1,0 +1,105 @@
+// `arbor duel`: two built-in engines play N games, colours alternating.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "cli/command.h"
+#include "cli/engine_options.h"
+#include "games/go/state.h"
+#include "games/tictactoe.h"
+
+namespace arbor::cli {
+
+namespace {
+
+struct DuelConfig {
+  std::string game = "go";
+  int size = 9;
+  int games = 20;
+  EngineSettings a, b;
+  DuelConfig() { b.engine = "random"; }
+};
+
+// Wilson score interval for a win rate (draws count half).
+std::pair<double, double> wilson(double wins, int n) {
+  if (n == 0) return {0, 1};
+  const double z = 1.96, p = wins / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
+  return {centre - half, centre + half};
+}
+
+template <Game S>
+int duel(const S& start, const DuelConfig& cfg) {
+  double a_points = 0;
+  int a_black_wins = 0, a_white_wins = 0, draws = 0;
+  for (int g = 0; g < cfg.games; ++g) {
+    EngineSettings ea = cfg.a, eb = cfg.b;
+    ea.seed = cfg.a.seed + g;
+    eb.seed = cfg.b.seed + 1000003 + g;
+    auto a = make_player<S>(ea);
+    auto b = make_player<S>(eb);
+    const bool a_first = g % 2 == 0;
+    Player<S>* seat[2] = {a_first ? a.get() : b.get(), a_first ? b.get() : a.get()};
+    S state = start;
+    int moves = 0;
+    while (!state.is_terminal()) {
+      const Action action = seat[state.to_move()]->choose(state);
+      ARBOR_CHECK(state.is_legal(action));
+      seat[0]->observe(state, action);
+      seat[1]->observe(state, action);
+      state.apply(action);
+      ++moves;
+    }
+    const Returns r = state.returns();
+    const int a_seat = a_first ? 0 : 1;
+    if (r[0] == r[1]) {
+      ++draws;
+      a_points += 0.5;
+    } else if (r[a_seat] > 0) {
+      a_points += 1;
+      (a_first ? a_black_wins : a_white_wins) += 1;
+    }
+    std::printf("game %d: %s first, %s in %d moves (a %s)\n", g + 1, a_first ? "a" : "b",
+                result_text(state).c_str(), moves,
+                r[0] == r[1]    ? "draws"
+                : r[a_seat] > 0 ? "wins"
+                                : "loses");
+    std::fflush(stdout);
+  }
+  const auto [lo, hi] = wilson(a_points, cfg.games);
+  std::printf(
+      "a (%s) against b (%s): %.1f of %d (first %d, second %d, draws %d), win rate %.1f%% [%.1f%%, "
+      "%.1f%%]\n",
+      cfg.a.engine.c_str(), cfg.b.engine.c_str(), a_points, cfg.games, a_black_wins, a_white_wins,
+      draws, 100.0 * a_points / cfg.games, 100.0 * lo, 100.0 * hi);
+  return 0;
+}
+
+}  // namespace
+
+Command add_duel_command(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "duel", "Two built-in engines play a series of games, colours alternating");
+  auto cfg = std::make_shared<DuelConfig>();
+  auto options = std::make_shared<Options>(*app);
+  options->add("game", &cfg->game, "Game", {"go", "tictactoe"});
+  options->add("size", &cfg->size, "Board size (Go)", go::kMinSize, go::kMaxSize);
+  options->add("games", &cfg->games, "Number of games", 1, 1'000'000);
+  add_engine_options(*options, cfg->a, "a-");
+  add_engine_options(*options, cfg->b, "b-");
+  return {app, [cfg, options] {
+            options->resolve();
+            check_engine_settings(cfg->a, "a-");
+            check_engine_settings(cfg->b, "b-");
+            if (options->print_config_requested()) {
+              std::fputs(options->to_toml().c_str(), stdout);
+              return 0;
+            }
+            if (cfg->game == "tictactoe") return duel(tictactoe::State{}, *cfg);
+            return duel(go::State{cfg->size}, *cfg);
+          }};
+}
+
+}  // namespace arbor::cli

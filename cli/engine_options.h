@@ -1,0 +1,37 @@
+// Flags for one built-in engine, shared by `arbor play` and `arbor duel`.
+#pragma once
+
+#include <string>
+
+#include "cli/options.h"
+#include "cli/players.h"
+
+namespace arbor::cli {
+
+// Registers --{prefix}engine, --{prefix}playouts, ... for `e`.
+void add_engine_options(Options& options, EngineSettings& e, const std::string& prefix);
+
+// Checks what the ranges alone cannot. Throws ConfigError.
+void check_engine_settings(const EngineSettings& e, const std::string& prefix);
+
+// The game's result as a line of text ("B+12", "X wins", "draw").
+template <Game S>
+std::string result_text(const S& state) {
+  const Returns r = state.returns();
+  if constexpr (requires {
+                  state.score();
+                  state.resigned();
+                }) {
+    if (state.resigned() != 0) return state.resigned() == 1 ? "W+R" : "B+R";
+    const float score = state.score();
+    if (score == 0) return "draw (jigo)";
+    std::string margin = std::to_string(std::abs(score));
+    margin.erase(margin.find_last_not_of('0') + 1);
+    if (margin.back() == '.') margin.pop_back();
+    return (score > 0 ? "B+" : "W+") + margin;
+  }
+  if (r[0] == r[1]) return "draw";
+  return (r[0] > r[1] ? std::string("first player") : std::string("second player")) + " wins";
+}
+
+}  // namespace arbor::cli

@@ -1,0 +1,183 @@
+// Leaf evaluations from every search thread (or many self-play games),
+// batched through one queue so that a network sees batches, not single
+// positions.
+//
+// A Backend evaluates a batch of encoded positions:
+//   int input_size() const;      floats per position
+//   int num_actions() const;
+//   void evaluate(const float* inputs, int batch, float* policy_logits, float* values);
+// values[i] is from the view of the player to move in position i. The
+// backend is called from the batcher thread only.
+//
+// Callers block until their batch is done: the batcher waits for up to
+// max_batch requests, or max_wait after the first, whichever comes first.
+// Priors are the softmax of the logits over the legal actions only.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/check.h"
+#include "games/game.h"
+#include "games/symmetry.h"
+
+namespace arbor {
+
+struct BatchingConfig {
+  int max_batch = 16;
+  std::chrono::microseconds max_wait{500};
+  // Evaluate each position under a random symmetry of the board (and map
+  // the policy back), as AlphaGo Zero did.
+  bool random_symmetry = false;
+};
+
+template <class Backend>
+class BatchQueue {
+ public:
+  BatchQueue(Backend& backend, const BatchingConfig& config) : backend_(backend), config_(config) {
+    ARBOR_CHECK_GE(config_.max_batch, 1);
+    inputs_.resize(static_cast<std::size_t>(config_.max_batch * backend_.input_size()));
+    logits_.resize(static_cast<std::size_t>(config_.max_batch * backend_.num_actions()));
+    values_.resize(static_cast<std::size_t>(config_.max_batch));
+    thread_ = std::thread([this] { run(); });
+  }
+  ~BatchQueue() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  BatchQueue(const BatchQueue&) = delete;
+  BatchQueue& operator=(const BatchQueue&) = delete;
+
+  // One position: `input` holds input_size() floats, `logits` receives
+  // num_actions() floats. Blocks until evaluated. Thread-safe.
+  float evaluate(const float* input, float* logits) {
+    Request r{input, logits, 0.0f, {}};
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(&r);
+    }
+    cv_.notify_one();
+    r.done.wait(false, std::memory_order_acquire);
+    return r.value;
+  }
+
+  // Sizes of the batches run so far (for tests and benchmarks).
+  std::vector<int> batch_sizes() const {
+    std::lock_guard lock(mutex_);
+    return batch_sizes_;
+  }
+
+  const Backend& backend() const { return backend_; }
+
+ private:
+  struct Request {
+    const float* input;
+    float* logits;
+    float value;
+    std::atomic<bool> done;
+  };
+
+  void run() {
+    const auto in = static_cast<std::size_t>(backend_.input_size());
+    const auto na = static_cast<std::size_t>(backend_.num_actions());
+    std::vector<Request*> batch;
+    while (true) {
+      {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+        if (stop_ && queue_.empty()) return;
+        const auto deadline = std::chrono::steady_clock::now() + config_.max_wait;
+        cv_.wait_until(lock, deadline, [&] {
+          return stop_ || static_cast<int>(queue_.size()) >= config_.max_batch;
+        });
+        const std::size_t n = std::min(queue_.size(), static_cast<std::size_t>(config_.max_batch));
+        batch.assign(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
+        queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
+        batch_sizes_.push_back(static_cast<int>(n));
+      }
+      for (std::size_t i = 0; i < batch.size(); ++i)
+        std::copy_n(batch[i]->input, in, inputs_.data() + i * in);
+      backend_.evaluate(inputs_.data(), static_cast<int>(batch.size()), logits_.data(),
+                        values_.data());
+      for (std::size_t i = 0; i < batch.size(); ++i) {
+        std::copy_n(logits_.data() + i * na, na, batch[i]->logits);
+        batch[i]->value = values_[i];
+        batch[i]->done.store(true, std::memory_order_release);
+        batch[i]->done.notify_one();
+      }
+    }
+  }
+
+  Backend& backend_;
+  BatchingConfig config_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Request*> queue_;
+  std::vector<int> batch_sizes_;
+  bool stop_ = false;
+  std::vector<float> inputs_, logits_, values_;
+  std::thread thread_;
+};
+
+// The Evaluator the search holds: a copyable handle on a shared queue.
+template <Game S, class Backend>
+class BatchingEvaluator {
+ public:
+  static constexpr bool kGivesPriors = true;
+
+  BatchingEvaluator(std::shared_ptr<BatchQueue<Backend>> queue, bool random_symmetry)
+      : queue_(std::move(queue)), random_symmetry_(random_symmetry) {}
+
+  Returns evaluate(const S& state, const ActionList& actions, std::span<float> priors, Rng& rng) {
+    // Per-thread scratch, sized once: no allocation per evaluation.
+    thread_local std::vector<float> planes, moved, logits;
+    const PlaneShape shape = state.plane_shape();
+    planes.resize(static_cast<std::size_t>(shape.size()));
+    logits.resize(static_cast<std::size_t>(state.num_actions()));
+    state.encode(planes);
+    int sym = 0;
+    if (random_symmetry_ && state.num_symmetries() == kDihedralCount &&
+        shape.height == shape.width) {
+      sym = static_cast<int>(rng.uniform(kDihedralCount));
+      moved.resize(planes.size());
+      transform_planes(shape, sym, planes, moved);
+      std::swap(planes, moved);
+    }
+    const float v = queue_->evaluate(planes.data(), logits.data());
+    if (!priors.empty()) {
+      float top = -INFINITY;
+      for (std::size_t i = 0; i < actions.size(); ++i)
+        top =
+            std::max(top, logits[static_cast<std::size_t>(state.symmetry_action(sym, actions[i]))]);
+      float total = 0;
+      for (std::size_t i = 0; i < actions.size(); ++i) {
+        priors[i] = std::exp(
+            logits[static_cast<std::size_t>(state.symmetry_action(sym, actions[i]))] - top);
+        total += priors[i];
+      }
+      for (std::size_t i = 0; i < actions.size(); ++i) priors[i] /= total;
+    }
+    Returns r{};
+    r[state.to_move()] = v;
+    r[1 - state.to_move()] = -v;
+    return r;
+  }
+
+ private:
+  std::shared_ptr<BatchQueue<Backend>> queue_;
+  bool random_symmetry_;
+};
+
+}  // namespace arbor

@@ -1,0 +1,164 @@
+// The batched evaluator and the lambda mix, against direct computation.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "engine/batching_evaluator.h"
+#include "engine/mcts.h"
+#include "engine/mixed_evaluator.h"
+#include "games/tictactoe.h"
+#include "tests/support/minimax.h"
+
+namespace arbor {
+namespace {
+
+// A stand-in network on tic-tac-toe planes. Each cell's logit depends only
+// on that cell (so it commutes with the board's symmetries) and the value
+// on the stone counts.
+struct FakeNet {
+  int input_size() const { return 27; }
+  int num_actions() const { return 9; }
+  static float logit(const float* in, int cell) {
+    return 2.0f * in[cell] - in[9 + cell] + 0.3f * (cell == 4);
+  }
+  static float value(const float* in) {
+    float own = 0, opp = 0;
+    for (int c = 0; c < 9; ++c) own += in[c], opp += in[9 + c];
+    return std::tanh(0.2f * (own - opp) + 0.1f);
+  }
+  void evaluate(const float* inputs, int batch, float* logits, float* values) {
+    largest = std::max(largest, batch);
+    for (int b = 0; b < batch; ++b) {
+      const float* in = inputs + b * 27;
+      for (int c = 0; c < 9; ++c) logits[b * 9 + c] = logit(in, c);
+      values[b] = value(in);
+    }
+  }
+  int largest = 0;
+};
+
+// What the evaluator must return, computed directly.
+void expected(const tictactoe::State& s, std::vector<float>& priors, float& v) {
+  std::vector<float> planes(27);
+  s.encode(planes);
+  ActionList actions;
+  s.legal_actions(actions);
+  priors.clear();
+  float total = 0;
+  for (Action a : actions) total += priors.emplace_back(std::exp(FakeNet::logit(planes.data(), a)));
+  for (float& p : priors) p /= total;
+  v = FakeNet::value(planes.data());
+}
+
+TEST(BatchingEvaluator, GivesTheNetsPriorsAndValue) {
+  FakeNet net;
+  for (bool symmetry : {false, true}) {
+    auto queue = std::make_shared<BatchQueue<FakeNet>>(
+        net, BatchingConfig{8, std::chrono::microseconds(100), symmetry});
+    BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, symmetry);
+    Rng rng(3);
+    int checked = 0;
+    for (const auto& s : testing::reachable_positions(tictactoe::State{})) {
+      if (++checked > 300) break;
+      ActionList actions;
+      s.legal_actions(actions);
+      std::vector<float> priors(actions.size()), want;
+      float v = 0;
+      const Returns r = eval.evaluate(s, actions, priors, rng);
+      expected(s, want, v);
+      for (std::size_t i = 0; i < want.size(); ++i)
+        ASSERT_NEAR(priors[i], want[i], 1e-6f) << s.to_string();
+      ASSERT_NEAR(r[s.to_move()], v, 1e-6f);
+      ASSERT_NEAR(r[1 - s.to_move()], -v, 1e-6f);
+    }
+  }
+}
+
+TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {
+  FakeNet net;
+  auto queue = std::make_shared<BatchQueue<FakeNet>>(
+      net, BatchingConfig{4, std::chrono::microseconds(2000), false});
+  const auto positions = testing::reachable_positions(tictactoe::State{});
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> callers;
+  for (int t = 0; t < 4; ++t)
+    callers.emplace_back([&, t] {
+      BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, false);
+      Rng rng(static_cast<std::uint64_t>(t));
+      for (std::size_t i = static_cast<std::size_t>(t); i < 800; i += 4) {
+        const auto& s = positions[i];
+        ActionList actions;
+        s.legal_actions(actions);
+        std::vector<float> priors(actions.size()), want;
+        float v = 0;
+        const Returns r = eval.evaluate(s, actions, priors, rng);
+        expected(s, want, v);
+        if (std::fabs(r[s.to_move()] - v) > 1e-6f) ++wrong;
+        for (std::size_t k = 0; k < want.size(); ++k)
+          if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
+      }
+    });
+  for (auto& c : callers) c.join();
+  EXPECT_EQ(wrong.load(), 0);
+  const auto sizes = queue->batch_sizes();
+  int total = 0;
+  for (int n : sizes) total += n;
+  EXPECT_EQ(total, 800);
+  EXPECT_GT(*std::max_element(sizes.begin(), sizes.end()), 1) << "no batching happened";
+  EXPECT_LE(*std::max_element(sizes.begin(), sizes.end()), 4);
+}
+
+TEST(BatchingEvaluator, DrivesATwoThreadPuctSearch) {
+  FakeNet net;
+  auto queue = std::make_shared<BatchQueue<FakeNet>>(
+      net, BatchingConfig{2, std::chrono::microseconds(1000), true});
+  SearchConfig config;
+  config.rule = SelectionRule::kPuct;
+  config.expand_visits = 0;
+  config.threads = 2;
+  Mcts<tictactoe::State, BatchingEvaluator<tictactoe::State, FakeNet>> mcts(
+      config, BatchingEvaluator<tictactoe::State, FakeNet>(queue, true));
+  tictactoe::State s;
+  for (Action a : {0, 4, 8}) s.apply(a);  // O to move; a corner loses, an edge holds
+  mcts.set_root(s);
+  const auto summary = mcts.search(3000);
+  EXPECT_EQ(mcts.root().visits(), 3000);
+  float total = 0;
+  for (const auto& c : summary.children) total += c.prior;
+  EXPECT_NEAR(total, 1.0f, 1e-5f);
+  testing::Minimax<tictactoe::State> minimax;
+  const auto best = minimax.optimal_actions(s);
+  EXPECT_NE(std::find(best.begin(), best.end(), summary.best_action()), best.end());
+}
+
+struct ConstantValue {
+  static constexpr bool kGivesPriors = true;
+  Returns evaluate(const tictactoe::State&, const ActionList& a, std::span<float> p, Rng&) {
+    for (float& x : p) x = 1.0f / static_cast<float>(a.size());
+    return {0.25f, -0.25f};
+  }
+};
+
+TEST(MixedEvaluator, LambdaZeroIsValueOnlyAndOneIsRolloutOnly) {
+  tictactoe::State s;
+  s.apply(4);
+  ActionList actions;
+  s.legal_actions(actions);
+  std::vector<float> priors(actions.size());
+  for (int seed = 0; seed < 50; ++seed) {
+    Rng r0(static_cast<std::uint64_t>(seed)), r_half(static_cast<std::uint64_t>(seed)),
+        r1(static_cast<std::uint64_t>(seed)), rz(static_cast<std::uint64_t>(seed));
+    const Returns z = random_playout(s, rz);
+    const Returns v0 = MixedEvaluator<ConstantValue>{{}, 0.0f}.evaluate(s, actions, priors, r0);
+    const Returns v1 = MixedEvaluator<ConstantValue>{{}, 1.0f}.evaluate(s, actions, priors, r1);
+    const Returns vh = MixedEvaluator<ConstantValue>{{}, 0.5f}.evaluate(s, actions, priors, r_half);
+    EXPECT_EQ(v0, (Returns{0.25f, -0.25f}));
+    EXPECT_EQ(r0.next(), Rng(static_cast<std::uint64_t>(seed)).next())
+        << "lambda 0 must not roll out";
+    EXPECT_EQ(v1, z);
+    EXPECT_FLOAT_EQ(vh[0], 0.5f * 0.25f + 0.5f * z[0]);
+  }
+}
+
+}  // namespace
+}  // namespace arbor

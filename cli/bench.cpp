@@ -10,8 +10,8 @@
 #include "cli/bench_search.h"
 #include "cli/command.h"
 #include "cli/options.h"
+#include "core/time_control.h"
 #include "engine/mcts.h"
-#include "engine/time_control.h"
 #include "games/go/state.h"
 
 namespace arbor::cli {

@@ -1,2 +1,3 @@
-add_library(arbor_engine STATIC time_control.cpp)
-target_link_libraries(arbor_engine PUBLIC arbor_games Threads::Threads)
+# Header-only: the search is templated on the game.
+add_library(arbor_engine INTERFACE)
+target_link_libraries(arbor_engine INTERFACE arbor_games Threads::Threads)

@@ -151,6 +151,17 @@ TEST(Cli, BenchPrintsASignature) {
   EXPECT_EQ(r.out.substr(r.out.find("signature")), again.out.substr(again.out.find("signature")));
 }
 
+TEST(Cli, GtpPlaysAndAnalysesWithTheRealEngine) {
+  const auto r = run_process(
+      {kArbor, "gtp", "--playouts", "500"},
+      "boardsize 9\nclear_board\n1 genmove b\n2 lz-analyze w 10\n\n3 play w zz\nquit\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("=1 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("=2\ninfo move "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("?3 invalid vertex\n\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << "logs belong on stderr";
+}
+
 TEST(Cli, EndOfInputEndsTheGameCleanly) {
   const auto r = run_process({kArbor, "play"}, "");
   EXPECT_EQ(r.exit_code, 0);

@@ -1,5 +1,5 @@
 // The clock as a referee keeps it, and budgets that never lose on time.
-#include "engine/time_control.h"
+#include "core/time_control.h"
 
 #include <gtest/gtest.h>
 

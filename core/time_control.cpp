@@ -1,4 +1,4 @@
-#include "engine/time_control.h"
+#include "core/time_control.h"
 
 #include <algorithm>
 

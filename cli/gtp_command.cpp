@@ -1,0 +1,168 @@
+// `arbor gtp`: the GTP engine, with UCT (rollouts) choosing the moves.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "arbor_version.h"
+#include "cli/command.h"
+#include "cli/engine_options.h"
+#include "engine/mcts.h"
+#include "gtp/gtp_engine.h"
+
+namespace arbor::cli {
+
+namespace {
+
+struct GtpCommandConfig {
+  EngineSettings engine;
+  double resign_winrate = 0.05;  // resign below this win rate (0: never)
+  int ownership_playouts = 400;
+  GtpCommandConfig() {
+    engine.playouts = 10000;
+    engine.expand_visits = 8;
+  }
+};
+
+class UctGoPlayer final : public gtp::GoPlayer {
+ public:
+  explicit UctGoPlayer(const GtpCommandConfig& cfg)
+      : cfg_(cfg), mcts_(search_config(cfg.engine), RolloutEvaluator{}) {}
+
+  go::Point genmove(
+      const go::State& position, go::Color color, const gtp::ThinkLimits& limits, bool* resign,
+      const std::function<bool(const std::vector<gtp::MoveInfo>&)>* analysis) override {
+    go::State state = position;
+    state.set_to_move(color);
+    sync(state);
+    SearchLimits slice;
+    slice.stop_when_proven = !limits.until_stopped;
+    double budget = cfg_.engine.seconds;
+    if (!limits.time.unlimited)
+      budget = move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size());
+    const auto start = std::chrono::steady_clock::now();
+    int done = 0;
+    while (true) {
+      // Analysis runs in slices of a tenth of a second so the caller can
+      // report and stop; a plain genmove searches in one go.
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (analysis == nullptr) {
+        slice.seconds = budget;
+        slice.playouts = cfg_.engine.playouts;
+      } else {
+        slice.seconds = limits.until_stopped
+                            ? 0.1
+                            : std::max(0.0, std::min(0.1, budget > 0 ? budget - elapsed : 0.1));
+        slice.playouts = 0;
+      }
+      const SearchSummary s = mcts_.search(slice);
+      done += s.playouts;
+      if (analysis != nullptr && !(*analysis)(infos(state, s))) break;
+      if (analysis == nullptr || limits.until_stopped) {
+        if (analysis == nullptr) break;
+        continue;
+      }
+      const double now =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if ((budget > 0 && now >= budget) ||
+          (cfg_.engine.playouts > 0 && done >= cfg_.engine.playouts) || s.root_proven != 0)
+        break;
+    }
+    const SearchSummary s = mcts_.summary();
+    if (s.children.empty()) return go::kNoPoint;
+    const ChildInfo& best = s.children.front();
+    *resign = cfg_.resign_winrate > 0 && best.visits >= 100 &&
+              0.5f * (best.q + 1.0f) < cfg_.resign_winrate && best.proven <= 0;
+    return state.point_of(best.action);
+  }
+
+  void reset() override { synced_ = false; }
+
+ private:
+  static SearchConfig search_config(const EngineSettings& e) {
+    SearchConfig c;
+    c.c_uct = static_cast<float>(e.c_uct);
+    c.expand_visits = e.expand_visits;
+    c.threads = e.threads;
+    c.max_memory = static_cast<std::size_t>(e.max_memory_mb) << 20;
+    c.seed = static_cast<std::uint64_t>(e.seed);
+    return c;
+  }
+
+  // Keeps the tree when the new position follows the searched one by the
+  // moves played since (our own and the opponent's); otherwise starts anew.
+  void sync(const go::State& state) {
+    const go::State& root = mcts_.root_state();
+    bool reuse = synced_ && root.size() == state.size() &&
+                 root.moves().size() <= state.moves().size() && root.setup() == state.setup() &&
+                 root.rules() == state.rules();
+    for (std::size_t i = 0; reuse && i < root.moves().size(); ++i)
+      reuse = root.moves()[i] == state.moves()[i];
+    if (reuse) {
+      for (std::size_t i = root.moves().size(); reuse && i < state.moves().size(); ++i) {
+        const go::Move m = state.moves()[i];
+        reuse = mcts_.root_state().color_to_move() == m.color;
+        if (reuse) mcts_.advance(mcts_.root_state().action_of(m.point));
+      }
+      reuse = reuse && mcts_.root_state().hash() == state.hash();
+    }
+    if (!reuse) mcts_.set_root(state);
+    synced_ = true;
+  }
+
+  static std::vector<gtp::MoveInfo> infos(const go::State& state, const SearchSummary& s) {
+    std::vector<gtp::MoveInfo> out;
+    for (std::size_t i = 0; i < s.children.size() && i < 20; ++i) {
+      const ChildInfo& c = s.children[i];
+      if (c.visits == 0) break;
+      gtp::MoveInfo m;
+      m.point = state.point_of(c.action);
+      m.visits = c.visits;
+      m.winrate = 0.5f * (c.q + 1.0f);
+      m.prior = c.prior;
+      m.lcb = 0.5f * (c.lcb + 1.0f);
+      if (i == 0) {
+        for (Action a : s.pv) m.pv.push_back(state.point_of(a));  // pass maps to kNoPoint
+      } else {
+        m.pv.push_back(m.point);
+      }
+      out.push_back(m);
+    }
+    return out;
+  }
+
+  GtpCommandConfig cfg_;
+  Mcts<go::State, RolloutEvaluator> mcts_;
+  bool synced_ = false;
+};
+
+}  // namespace
+
+Command add_gtp_command(CLI::App& parent) {
+  CLI::App* app =
+      parent.add_subcommand("gtp", "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers)");
+  auto cfg = std::make_shared<GtpCommandConfig>();
+  auto options = std::make_shared<Options>(*app);
+  add_engine_options(*options, cfg->engine, "");
+  options->add("resign-winrate", &cfg->resign_winrate, "Resign below this win rate (0: never)", 0.0,
+               0.5);
+  options->add("ownership-playouts", &cfg->ownership_playouts,
+               "Playouts behind final_score/final_status_list", 1, 1'000'000);
+  return {app, [cfg, options] {
+            options->resolve();
+            check_engine_settings(cfg->engine, "");
+            if (options->print_config_requested()) {
+              std::cout << options->to_toml();
+              return 0;
+            }
+            gtp::GtpConfig g;
+            g.version = ARBOR_VERSION;
+            g.ownership_playouts = cfg->ownership_playouts;
+            g.seed = static_cast<std::uint64_t>(cfg->engine.seed);
+            gtp::GtpEngine engine(std::make_unique<UctGoPlayer>(*cfg), g);
+            engine.run(std::cin, std::cout);
+            return 0;
+          }};
+}
+
+}  // namespace arbor::cli

@@ -36,6 +36,7 @@ endif()
 find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # The revision is read at configure time; `arbor version` prints it.
 execute_process(

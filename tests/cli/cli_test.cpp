@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "tests/support/process.h"
 
@@ -160,6 +161,46 @@ TEST(Cli, GtpPlaysAndAnalysesWithTheRealEngine) {
   EXPECT_NE(r.out.find("=2\ninfo move "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("?3 invalid vertex\n\n"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << "logs belong on stderr";
+}
+
+TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
+  testing::TempDir dir;
+  const auto r =
+      run_process({kArbor, "match", "--black", kArbor + " gtp --playouts 200", "--white",
+                   "/usr/games/gnugo --mode gtp --level 1", "--games", "1", "--size", "9",
+                   "--sgf-dir", dir.file("sgf"), "--db", dir.file("results.sqlite")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("game 1/1: a is Black; "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Elo difference"), std::string::npos) << r.out;
+  std::ifstream sgf(dir.file("sgf") + "/game-0001.sgf");
+  ASSERT_TRUE(sgf) << "no SGF written";
+  std::ostringstream text;
+  text << sgf.rdbuf();
+  EXPECT_NE(text.str().find("PW[GNU Go]"), std::string::npos) << text.str();
+  const auto rows = run_process({"/usr/bin/sqlite3", dir.file("results.sqlite"),
+                                 "select count(*), min(moves) > 0 from match_games"});
+  EXPECT_EQ(rows.out, "1|1\n") << rows.err;
+}
+
+TEST(Cli, MatchEnginesThatFailLoseTheirGamesAndTheMatchGoesOn) {
+  const std::string arbor = kArbor + " gtp --playouts 50";
+  // Answers "= A1" to everything: its second move is illegal.
+  const std::string parrot = "while read l; do printf '= A1\\n\\n'; done";
+  auto r = run_process(
+      {kArbor, "match", "--black", parrot, "--white", arbor, "--games", "2", "--size", "9"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("B+F in"), std::string::npos)
+      << r.out;  // game 2: the parrot is White and forfeits
+  EXPECT_NE(r.out.find("played an illegal move 'A1'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a's score 0.0 of 2"), std::string::npos) << r.out;
+  // Dies at once, and hangs: both forfeit.
+  r = run_process({kArbor, "match", "--black", "exit 3", "--white", arbor, "--games", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("W+F"), std::string::npos) << r.out;
+  r = run_process({kArbor, "match", "--black", "sleep 30", "--white", arbor, "--games", "1",
+                   "--move-timeout", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("no answer within"), std::string::npos) << r.out;
 }
 
 TEST(Cli, EndOfInputEndsTheGameCleanly) {

@@ -1,0 +1,349 @@
+// `arbor match`: two GTP engines (any command lines: Arbor, GNU Go, ...) play
+// N games of Go, colours alternating. Arbor keeps the board and the rules:
+// an engine that answers an illegal move, crashes or hangs past the move
+// timeout loses that game, and the match goes on with fresh processes.
+// Games end by two passes (then dead stones are settled as below),
+// resignation or the move cap, and are scored by area.
+#include <sqlite3.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "cli/command.h"
+#include "cli/options.h"
+#include "gtp/gtp_client.h"
+#include "gtp/sgf.h"
+
+namespace arbor::cli {
+
+namespace {
+
+struct MatchConfig {
+  std::string a;  // first engine: Black in game 1
+  std::string b;
+  int games = 10;
+  int size = 9;
+  double komi = 7.0;
+  double move_timeout = 60.0;
+  int main_time = 0;  // GTP time_settings sent to both; 0 0 0: none
+  int byo_yomi_time = 0;
+  int byo_yomi_stones = 0;
+  std::string sgf_dir;
+  std::string db;
+};
+
+struct GameResult {
+  std::string result;  // SGF RE: B+3.5, W+R, B+F (forfeit), 0 (draw)
+  int winner = -1;     // 0 a, 1 b, -1 draw
+  std::string reason;
+  int moves = 0;
+  double seconds[2] = {0, 0};  // per engine a, b
+  std::string sgf;
+};
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+class Match {
+ public:
+  explicit Match(const MatchConfig& cfg) : cfg_(cfg) {}
+
+  GameResult play_game(int index) {
+    const bool a_black = index % 2 == 0;
+    GameResult out;
+    go::Rules rules = go::default_rules(cfg_.size);
+    rules.komi = static_cast<float>(cfg_.komi);
+    go::State state(cfg_.size, rules);
+    std::unique_ptr<gtp::GtpClient> engines[2];  // by colour: 0 Black, 1 White
+    std::string names[2];
+    const int engine_of_colour[2] = {a_black ? 0 : 1, a_black ? 1 : 0};
+    auto forfeit = [&](int colour, const std::string& why) {
+      out.winner = 1 - engine_of_colour[colour];
+      out.result = colour == 0 ? "W+F" : "B+F";
+      out.reason = (colour == 0 ? "Black " : "White ") + why;
+    };
+    // Set both engines up; a failure here forfeits the game too.
+    for (int c = 0; c < 2; ++c) {
+      try {
+        engines[c] = std::make_unique<gtp::GtpClient>(engine_of_colour[c] == 0 ? cfg_.a : cfg_.b);
+        const auto name = engines[c]->send("name", cfg_.move_timeout);
+        names[c] = name.ok ? name.text : "?";
+        for (const std::string& cmd :
+             {"boardsize " + std::to_string(cfg_.size), std::string("clear_board"),
+              "komi " + std::to_string(cfg_.komi)}) {
+          if (!engines[c]->send(cmd, cfg_.move_timeout).ok)
+            throw gtp::EngineFailure("refused '" + cmd + "'");
+        }
+        if (cfg_.main_time > 0 || cfg_.byo_yomi_time > 0)
+          engines[c]->send("time_settings " + std::to_string(cfg_.main_time) + " " +
+                               std::to_string(cfg_.byo_yomi_time) + " " +
+                               std::to_string(cfg_.byo_yomi_stones),
+                           cfg_.move_timeout);
+      } catch (const gtp::EngineFailure& e) {
+        forfeit(c, std::string("failed to start: ") + e.what());
+        return finish(state, names, out, a_black);
+      }
+    }
+    bool cleanup = false;
+    int cleanup_moves = 0;
+    while (true) {
+      if (state.passes() >= 2) {
+        if (cleanup || !settle_needed(engines)) break;
+        cleanup = true;  // the engines disagree on dead stones: play them out
+        state = continue_after_passes(state);
+      }
+      if (state.ply() >= state.max_plies() ||
+          (cleanup && ++cleanup_moves > 2 * cfg_.size * cfg_.size))
+        break;
+      const int c = state.color_to_move() == go::kBlack ? 0 : 1;
+      const char* colour = c == 0 ? "b" : "w";
+      gtp::GtpClient::Response r;
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        r = engines[c]->send(std::string(cleanup ? "kgs-genmove_cleanup " : "genmove ") + colour,
+                             cfg_.move_timeout);
+        if (!r.ok && cleanup)
+          r = engines[c]->send(std::string("genmove ") + colour, cfg_.move_timeout);
+      } catch (const gtp::EngineFailure& e) {
+        forfeit(c, std::string("crashed or hung: ") + e.what());
+        break;
+      }
+      out.seconds[engine_of_colour[c]] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!r.ok) {
+        forfeit(c, "failed genmove: " + r.text);
+        break;
+      }
+      const std::string answer = lower(r.text);
+      if (answer == "resign") {
+        out.winner = 1 - engine_of_colour[c];
+        out.result = c == 0 ? "W+R" : "B+R";
+        out.reason = c == 0 ? "Black resigned" : "White resigned";
+        break;
+      }
+      const auto action = state.parse_action(answer);
+      const go::Point p = action ? state.point_of(*action) : go::kNoPoint;
+      if (!action || !state.is_legal_move(state.color_to_move(), p)) {
+        forfeit(c, "played an illegal move '" + r.text + "'");
+        break;
+      }
+      state.play(state.color_to_move(), p);
+      ++out.moves;
+      try {
+        if (!engines[1 - c]
+                 ->send(std::string("play ") + colour + " " + answer, cfg_.move_timeout)
+                 .ok) {
+          forfeit(1 - c, "rejected the legal move " + r.text);
+          break;
+        }
+      } catch (const gtp::EngineFailure& e) {
+        forfeit(1 - c, std::string("crashed or hung: ") + e.what());
+        break;
+      }
+    }
+    return finish(state, names, out, a_black);
+  }
+
+ private:
+  // After two passes: do both engines see no dead stones? Then the board
+  // is scored as it stands; otherwise the game goes on with cleanup moves
+  // until two more passes, and that board is scored.
+  bool settle_needed(std::unique_ptr<gtp::GtpClient> (&engines)[2]) {
+    for (auto& e : engines) {
+      try {
+        const auto r = e->send("final_status_list dead", cfg_.move_timeout);
+        if (r.ok && !r.text.empty()) return true;
+      } catch (const gtp::EngineFailure&) {
+        return false;  // scored as it stands; the engine's crash shows later if it matters
+      }
+    }
+    return false;
+  }
+
+  static go::State continue_after_passes(const go::State& s) {
+    // Replays the game without its two final passes so that play goes on.
+    go::State t(s.size(), s.rules());
+    for (const go::Move& m : s.setup()) t.set_setup_stone(m.point, m.color);
+    if (!s.setup().empty())
+      t.set_to_move(s.moves().empty() ? s.color_to_move() : s.moves()[0].color);
+    for (std::size_t i = 0; i + 2 < s.moves().size(); ++i)
+      t.play(s.moves()[i].color, s.moves()[i].point);
+    t.set_to_move(s.color_to_move());
+    return t;
+  }
+
+  static GameResult finish(const go::State& state, const std::string (&names)[2], GameResult out,
+                           bool a_black) {
+    if (out.result.empty()) {
+      const float score = state.score();
+      out.reason = state.passes() >= 2 ? "two passes, scored by area" : "move cap, scored by area";
+      if (score == 0) {
+        out.result = "0";
+      } else {
+        std::ostringstream os;
+        os << (score > 0 ? "B+" : "W+") << std::abs(score);
+        out.result = os.str();
+      }
+      const bool black_won = score > 0;
+      out.winner = score == 0 ? -1 : (black_won == a_black ? 0 : 1);
+    }
+    out.sgf = sgf::write_go(sgf::record_of(state, names[0], names[1], out.result));
+    return out;
+  }
+
+  MatchConfig cfg_;
+};
+
+std::pair<double, double> wilson(double wins, int n) {
+  if (n == 0) return {0, 1};
+  const double z = 1.96, p = wins / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::string elo(double p) {
+  if (p <= 0) return "-inf";
+  if (p >= 1) return "+inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.0f", -400.0 * std::log10(1.0 / p - 1.0));
+  return buf;
+}
+
+// The results table in SQLite; one transaction per game.
+class ResultStore {
+ public:
+  explicit ResultStore(const std::string& path) {
+    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
+      throw ConfigError("db: cannot open " + path + ": " + sqlite3_errmsg(db_));
+    sqlite3_busy_timeout(db_, 10000);
+    exec("PRAGMA journal_mode=WAL");
+    exec(
+        "CREATE TABLE IF NOT EXISTS match_games (id INTEGER PRIMARY KEY, created TEXT DEFAULT "
+        "CURRENT_TIMESTAMP, "
+        "black TEXT, white TEXT, size INTEGER, komi REAL, result TEXT, winner TEXT, reason TEXT, "
+        "moves INTEGER, "
+        "black_seconds REAL, white_seconds REAL, sgf TEXT)");
+  }
+  ~ResultStore() { sqlite3_close(db_); }
+  void add(const std::string& black, const std::string& white, const MatchConfig& cfg,
+           const GameResult& g, const std::string& winner, double black_s, double white_s) {
+    sqlite3_stmt* st = nullptr;
+    const char* sql =
+        "INSERT INTO match_games (black, white, size, komi, result, winner, reason, moves, "
+        "black_seconds, "
+        "white_seconds, sgf) VALUES (?,?,?,?,?,?,?,?,?,?,?)";
+    if (sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK)
+      throw ConfigError(std::string("db: ") + sqlite3_errmsg(db_));
+    sqlite3_bind_text(st, 1, black.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, white.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 3, cfg.size);
+    sqlite3_bind_double(st, 4, cfg.komi);
+    sqlite3_bind_text(st, 5, g.result.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 6, winner.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 7, g.reason.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 8, g.moves);
+    sqlite3_bind_double(st, 9, black_s);
+    sqlite3_bind_double(st, 10, white_s);
+    sqlite3_bind_text(st, 11, g.sgf.c_str(), -1, SQLITE_TRANSIENT);
+    const int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE)
+      throw ConfigError(std::string("db: cannot record the game: ") + sqlite3_errmsg(db_));
+  }
+
+ private:
+  void exec(const char* sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string msg = err ? err : "unknown";
+      sqlite3_free(err);
+      throw ConfigError(std::string("db: ") + msg);
+    }
+  }
+  sqlite3* db_ = nullptr;
+};
+
+int run_match(const MatchConfig& cfg) {
+  if (cfg.a.empty() || cfg.b.empty())
+    throw ConfigError("both --black and --white engine command lines are needed");
+  std::unique_ptr<ResultStore> store;
+  if (!cfg.db.empty()) store = std::make_unique<ResultStore>(cfg.db);
+  if (!cfg.sgf_dir.empty()) std::filesystem::create_directories(cfg.sgf_dir);
+  Match match(cfg);
+  double a_points = 0;
+  int a_wins[2] = {0, 0}, b_wins[2] = {0, 0}, draws = 0;  // [as black, as white]
+  for (int g = 0; g < cfg.games; ++g) {
+    const bool a_black = g % 2 == 0;
+    const GameResult r = match.play_game(g);
+    const char* who = r.winner == 0 ? "a" : r.winner == 1 ? "b" : "nobody";
+    if (r.winner == 0) a_points += 1, ++a_wins[a_black ? 0 : 1];
+    if (r.winner == 1) ++b_wins[a_black ? 1 : 0];
+    if (r.winner < 0) a_points += 0.5, ++draws;
+    std::printf("game %d/%d: a is %s; %s in %d moves (%s), %s wins; a %.1f of %d\n", g + 1,
+                cfg.games, a_black ? "Black" : "White", r.result.c_str(), r.moves, r.reason.c_str(),
+                who, a_points, g + 1);
+    std::fflush(stdout);
+    if (!cfg.sgf_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "game-%04d.sgf", g + 1);
+      std::ofstream(std::filesystem::path(cfg.sgf_dir) / name) << r.sgf;
+    }
+    if (store)
+      store->add(a_black ? cfg.a : cfg.b, a_black ? cfg.b : cfg.a, cfg, r, who,
+                 r.seconds[a_black ? 0 : 1], r.seconds[a_black ? 1 : 0]);
+  }
+  const auto [lo, hi] = wilson(a_points, cfg.games);
+  const double p = a_points / cfg.games;
+  std::printf("\n%-8s %8s %10s %10s\n", "engine", "wins", "as Black", "as White");
+  std::printf("%-8s %8d %10d %10d   %s\n", "a", a_wins[0] + a_wins[1], a_wins[0], a_wins[1],
+              cfg.a.c_str());
+  std::printf("%-8s %8d %10d %10d   %s\n", "b", b_wins[0] + b_wins[1], b_wins[0], b_wins[1],
+              cfg.b.c_str());
+  std::printf("draws %d\n", draws);
+  std::printf(
+      "a's score %.1f of %d: win rate %.1f%% [%.1f%%, %.1f%%], Elo difference %s [%s, %s] (95%%)\n",
+      a_points, cfg.games, 100 * p, 100 * lo, 100 * hi, elo(p).c_str(), elo(lo).c_str(),
+      elo(hi).c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_match_command(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "match", "Two GTP engines play a series of Go games, colours alternating");
+  auto cfg = std::make_shared<MatchConfig>();
+  auto options = std::make_shared<Options>(*app);
+  options->add("black", &cfg->a, "Command line of engine a (Black in the first game)");
+  options->add("white", &cfg->b, "Command line of engine b (White in the first game)");
+  options->add("games", &cfg->games, "Games to play", 1, 1'000'000);
+  options->add("size", &cfg->size, "Board size", 5, go::kMaxSize);
+  options->add("komi", &cfg->komi, "Komi", -1000.0, 1000.0);
+  options->add("move-timeout", &cfg->move_timeout, "Seconds an engine may take for one answer", 0.1,
+               86400.0);
+  options->add("main-time", &cfg->main_time, "time_settings main time sent to both (0: none)", 0,
+               1'000'000);
+  options->add("byo-yomi-time", &cfg->byo_yomi_time, "time_settings byo-yomi time", 0, 1'000'000);
+  options->add("byo-yomi-stones", &cfg->byo_yomi_stones, "time_settings byo-yomi stones", 0,
+               1'000'000);
+  options->add("sgf-dir", &cfg->sgf_dir, "Folder for one SGF per game");
+  options->add("db", &cfg->db, "SQLite file for the results");
+  return {app, [cfg, options] {
+            options->resolve();
+            if (options->print_config_requested()) {
+              std::fputs(options->to_toml().c_str(), stdout);
+              return 0;
+            }
+            return run_match(*cfg);
+          }};
+}
+
+}  // namespace arbor::cli

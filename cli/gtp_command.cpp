@@ -33,6 +33,7 @@ class UctGoPlayer final : public gtp::GoPlayer {
       const std::function<bool(const std::vector<gtp::MoveInfo>&)>* analysis) override {
     go::State state = position;
     state.set_to_move(color);
+    state.resume();  // asked to move after two passes: the game goes on
     sync(state);
     SearchLimits slice;
     slice.stop_when_proven = !limits.until_stopped;
@@ -101,8 +102,9 @@ class UctGoPlayer final : public gtp::GoPlayer {
     if (reuse) {
       for (std::size_t i = root.moves().size(); reuse && i < state.moves().size(); ++i) {
         const go::Move m = state.moves()[i];
-        reuse = mcts_.root_state().color_to_move() == m.color;
-        if (reuse) mcts_.advance(mcts_.root_state().action_of(m.point));
+        const go::State& at = mcts_.root_state();
+        reuse = at.color_to_move() == m.color && at.is_legal(at.action_of(m.point));
+        if (reuse) mcts_.advance(at.action_of(m.point));
       }
       reuse = reuse && mcts_.root_state().hash() == state.hash();
     }

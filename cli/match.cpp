@@ -96,8 +96,10 @@ class Match {
     while (true) {
       if (state.passes() >= 2) {
         if (cleanup || !settle_needed(engines)) break;
-        cleanup = true;  // the engines disagree on dead stones: play them out
-        state = continue_after_passes(state);
+        // Dead stones are in dispute: the game goes on (for the engines too,
+        // which see the next genmove after their two passes) until two more.
+        cleanup = true;
+        state.resume();
       }
       if (state.ply() >= state.max_plies() ||
           (cleanup && ++cleanup_moves > 2 * cfg_.size * cfg_.size))
@@ -165,18 +167,6 @@ class Match {
       }
     }
     return false;
-  }
-
-  static go::State continue_after_passes(const go::State& s) {
-    // Replays the game without its two final passes so that play goes on.
-    go::State t(s.size(), s.rules());
-    for (const go::Move& m : s.setup()) t.set_setup_stone(m.point, m.color);
-    if (!s.setup().empty())
-      t.set_to_move(s.moves().empty() ? s.color_to_move() : s.moves()[0].color);
-    for (std::size_t i = 0; i + 2 < s.moves().size(); ++i)
-      t.play(s.moves()[i].color, s.moves()[i].point);
-    t.set_to_move(s.color_to_move());
-    return t;
   }
 
   static GameResult finish(const go::State& state, const std::string (&names)[2], GameResult out,

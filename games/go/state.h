@@ -98,6 +98,9 @@ class State : public PerfectInformation<State> {
   void play(Color c, Point p);
   void set_to_move(Color c);
   void resign(Color loser);
+  // Play goes on after two passes (dead-stone cleanup, GTP genmove after
+  // the end): the pass count restarts.
+  void resume() { passes_ = 0; }
   Color resigned() const { return resigned_; }
   bool history_full() const { return moves_.size() >= static_cast<std::size_t>(kMaxMoves); }
 

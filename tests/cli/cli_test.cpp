@@ -203,6 +203,18 @@ TEST(Cli, MatchEnginesThatFailLoseTheirGamesAndTheMatchGoesOn) {
   EXPECT_NE(r.out.find("no answer within"), std::string::npos) << r.out;
 }
 
+TEST(Cli, GtpKeepsPlayingAfterTwoPasses) {
+  // Regression: a genmove after two passes (a match's dead-stone cleanup)
+  // used to abort on tree reuse through a finished game.
+  const auto r =
+      run_process({kArbor, "gtp", "--playouts", "300"},
+                  "1 genmove b\nplay w pass\nplay b pass\nplay w pass\n2 genmove b\nplay w D4\n"
+                  "3 genmove b\nplay w pass\n4 genmove b\nplay w pass\n5 genmove b\nquit\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (int id = 1; id <= 5; ++id)
+    EXPECT_NE(r.out.find("=" + std::to_string(id) + " "), std::string::npos) << id << "\n" << r.out;
+}
+
 TEST(Cli, EndOfInputEndsTheGameCleanly) {
   const auto r = run_process({kArbor, "play"}, "");
   EXPECT_EQ(r.exit_code, 0);

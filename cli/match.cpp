@@ -46,6 +46,14 @@ struct GameResult {
   std::string sgf;
 };
 
+// "{game}" in a command line becomes the game's number, so that
+// deterministic engines can be given a different seed for every game.
+std::string with_game(std::string command, int index) {
+  for (std::size_t pos; (pos = command.find("{game}")) != std::string::npos;)
+    command.replace(pos, 6, std::to_string(index + 1));
+  return command;
+}
+
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -72,7 +80,8 @@ class Match {
     // Set both engines up; a failure here forfeits the game too.
     for (int c = 0; c < 2; ++c) {
       try {
-        engines[c] = std::make_unique<gtp::GtpClient>(engine_of_colour[c] == 0 ? cfg_.a : cfg_.b);
+        engines[c] = std::make_unique<gtp::GtpClient>(
+            with_game(engine_of_colour[c] == 0 ? cfg_.a : cfg_.b, index));
         const auto name = engines[c]->send("name", cfg_.move_timeout);
         names[c] = name.ok ? name.text : "?";
         for (const std::string& cmd :
@@ -312,7 +321,9 @@ Command add_match_command(CLI::App& parent) {
       "match", "Two GTP engines play a series of Go games, colours alternating");
   auto cfg = std::make_shared<MatchConfig>();
   auto options = std::make_shared<Options>(*app);
-  options->add("black", &cfg->a, "Command line of engine a (Black in the first game)");
+  options->add(
+      "black", &cfg->a,
+      "Command line of engine a (Black in the first game); {game} becomes the game number");
   options->add("white", &cfg->b, "Command line of engine b (White in the first game)");
   options->add("games", &cfg->games, "Games to play", 1, 1'000'000);
   options->add("size", &cfg->size, "Board size", 5, go::kMaxSize);

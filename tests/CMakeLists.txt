@@ -13,3 +13,7 @@ add_subdirectory(games)
 add_subdirectory(engine)
 add_subdirectory(gtp)
 add_subdirectory(cli)
+
+# The tools/ scripts' own checks.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME Tools.TournamentEloSelftest COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/tournament --selftest)

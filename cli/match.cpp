@@ -16,6 +16,7 @@
 
 #include "cli/command.h"
 #include "cli/options.h"
+#include "cli/sprt.h"
 #include "gtp/gtp_client.h"
 #include "gtp/sgf.h"
 
@@ -35,6 +36,7 @@ struct MatchConfig {
   int byo_yomi_stones = 0;
   std::string sgf_dir;
   std::string db;
+  std::string sprt;  // "elo0,elo1": stop early once the test decides
 };
 
 struct GameResult {
@@ -276,8 +278,15 @@ int run_match(const MatchConfig& cfg) {
   std::unique_ptr<ResultStore> store;
   if (!cfg.db.empty()) store = std::make_unique<ResultStore>(cfg.db);
   if (!cfg.sgf_dir.empty()) std::filesystem::create_directories(cfg.sgf_dir);
+  double elo0 = 0, elo1 = 0;
+  const bool sprt = !cfg.sprt.empty();
+  if (sprt && std::sscanf(cfg.sprt.c_str(), "%lf,%lf", &elo0, &elo1) != 2)
+    throw ConfigError("sprt: '" + cfg.sprt + "' is not ELO0,ELO1");
+  if (sprt && !(elo1 > elo0)) throw ConfigError("sprt: elo1 must be greater than elo0");
+  const SprtBounds bounds = sprt_bounds();
   Match match(cfg);
   double a_points = 0;
+  int played = 0;
   int a_wins[2] = {0, 0}, b_wins[2] = {0, 0}, draws = 0;  // [as black, as white]
   for (int g = 0; g < cfg.games; ++g) {
     const bool a_black = g % 2 == 0;
@@ -298,9 +307,23 @@ int run_match(const MatchConfig& cfg) {
     if (store)
       store->add(a_black ? cfg.a : cfg.b, a_black ? cfg.b : cfg.a, cfg, r, who,
                  r.seconds[a_black ? 0 : 1], r.seconds[a_black ? 1 : 0]);
+    played = g + 1;
+    if (sprt) {
+      const int wins = a_wins[0] + a_wins[1], losses = b_wins[0] + b_wins[1];
+      const double llr = sprt_llr(wins, draws, losses, elo0, elo1);
+      std::printf("SPRT [%g, %g]: LLR %.3f (bounds %.3f, %.3f)\n", elo0, elo1, llr, bounds.lower,
+                  bounds.upper);
+      if (llr >= bounds.upper || llr <= bounds.lower) {
+        std::printf("SPRT: %s accepted after %d games\n",
+                    llr >= bounds.upper ? "H1 (a is at least elo1 better)"
+                                        : "H0 (a is at most elo0 better)",
+                    played);
+        break;
+      }
+    }
   }
-  const auto [lo, hi] = wilson(a_points, cfg.games);
-  const double p = a_points / cfg.games;
+  const auto [lo, hi] = wilson(a_points, played);
+  const double p = a_points / played;
   std::printf("\n%-8s %8s %10s %10s\n", "engine", "wins", "as Black", "as White");
   std::printf("%-8s %8d %10d %10d   %s\n", "a", a_wins[0] + a_wins[1], a_wins[0], a_wins[1],
               cfg.a.c_str());
@@ -309,7 +332,7 @@ int run_match(const MatchConfig& cfg) {
   std::printf("draws %d\n", draws);
   std::printf(
       "a's score %.1f of %d: win rate %.1f%% [%.1f%%, %.1f%%], Elo difference %s [%s, %s] (95%%)\n",
-      a_points, cfg.games, 100 * p, 100 * lo, 100 * hi, elo(p).c_str(), elo(lo).c_str(),
+      a_points, played, 100 * p, 100 * lo, 100 * hi, elo(p).c_str(), elo(lo).c_str(),
       elo(hi).c_str());
   return 0;
 }
@@ -337,6 +360,7 @@ Command add_match_command(CLI::App& parent) {
                1'000'000);
   options->add("sgf-dir", &cfg->sgf_dir, "Folder for one SGF per game");
   options->add("db", &cfg->db, "SQLite file for the results");
+  options->add("sprt", &cfg->sprt, "ELO0,ELO1: stop when an SPRT (alpha = beta = 0.05) decides");
   return {app, [cfg, options] {
             options->resolve();
             if (options->print_config_requested()) {

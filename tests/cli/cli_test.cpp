@@ -203,6 +203,20 @@ TEST(Cli, MatchEnginesThatFailLoseTheirGamesAndTheMatchGoesOn) {
   EXPECT_NE(r.out.find("no answer within"), std::string::npos) << r.out;
 }
 
+TEST(Cli, MatchStopsWhenTheSprtDecides) {
+  const auto r = run_process(
+      {kArbor, "match", "--black", kArbor + " gtp --playouts 400 --seed {game}", "--white",
+       kArbor + " gtp --playouts 10 --seed {game}", "--games", "40", "--sprt", "0,200"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("SPRT: H1 (a is at least elo1 better) accepted after"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("game 40/40"), std::string::npos) << r.out;
+  const auto bad =
+      run_process({kArbor, "match", "--black", "x", "--white", "y", "--sprt", "200,0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("sprt: elo1 must be greater than elo0"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, GtpKeepsPlayingAfterTwoPasses) {
   // Regression: a genmove after two passes (a match's dead-stone cleanup)
   // used to abort on tree reuse through a finished game.

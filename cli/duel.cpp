@@ -6,6 +6,7 @@
 
 #include "cli/command.h"
 #include "cli/engine_options.h"
+#include "cli/match_stats.h"
 #include "games/go/state.h"
 #include "games/tictactoe.h"
 
@@ -20,15 +21,6 @@ struct DuelConfig {
   EngineSettings a, b;
   DuelConfig() { b.engine = "random"; }
 };
-
-// Wilson score interval for a win rate (draws count half).
-std::pair<double, double> wilson(double wins, int n) {
-  if (n == 0) return {0, 1};
-  const double z = 1.96, p = wins / n;
-  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
-  return {centre - half, centre + half};
-}
 
 template <Game S>
 int duel(const S& start, const DuelConfig& cfg) {

@@ -6,6 +6,7 @@
 #include "arbor_version.h"
 #include "cli/command.h"
 #include "cli/engine_options.h"
+#include "cli/players.h"
 #include "engine/mcts.h"
 #include "gtp/gtp_engine.h"
 
@@ -26,7 +27,7 @@ struct GtpCommandConfig {
 class UctGoPlayer final : public gtp::GoPlayer {
  public:
   explicit UctGoPlayer(const GtpCommandConfig& cfg)
-      : cfg_(cfg), mcts_(search_config(cfg.engine), RolloutEvaluator{}) {}
+      : cfg_(cfg), mcts_(search_config_of(cfg.engine), RolloutEvaluator{}) {}
 
   go::Point genmove(
       const go::State& position, go::Color color, const gtp::ThinkLimits& limits, bool* resign,
@@ -80,16 +81,6 @@ class UctGoPlayer final : public gtp::GoPlayer {
   void reset() override { synced_ = false; }
 
  private:
-  static SearchConfig search_config(const EngineSettings& e) {
-    SearchConfig c;
-    c.c_uct = static_cast<float>(e.c_uct);
-    c.expand_visits = e.expand_visits;
-    c.threads = e.threads;
-    c.max_memory = static_cast<std::size_t>(e.max_memory_mb) << 20;
-    c.seed = static_cast<std::uint64_t>(e.seed);
-    return c;
-  }
-
   // Keeps the tree when the new position follows the searched one by the
   // moves played since (our own and the opponent's); otherwise starts anew.
   void sync(const go::State& state) {

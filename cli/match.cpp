@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "cli/command.h"
+#include "cli/match_stats.h"
 #include "cli/options.h"
 #include "cli/sprt.h"
 #include "gtp/gtp_client.h"
@@ -202,22 +203,6 @@ class Match {
   MatchConfig cfg_;
 };
 
-std::pair<double, double> wilson(double wins, int n) {
-  if (n == 0) return {0, 1};
-  const double z = 1.96, p = wins / n;
-  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
-std::string elo(double p) {
-  if (p <= 0) return "-inf";
-  if (p >= 1) return "+inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%+.0f", -400.0 * std::log10(1.0 / p - 1.0));
-  return buf;
-}
-
 // The results table in SQLite; one transaction per game.
 class ResultStore {
  public:
@@ -332,8 +317,8 @@ int run_match(const MatchConfig& cfg) {
   std::printf("draws %d\n", draws);
   std::printf(
       "a's score %.1f of %d: win rate %.1f%% [%.1f%%, %.1f%%], Elo difference %s [%s, %s] (95%%)\n",
-      a_points, played, 100 * p, 100 * lo, 100 * hi, elo(p).c_str(), elo(lo).c_str(),
-      elo(hi).c_str());
+      a_points, played, 100 * p, 100 * lo, 100 * hi, elo_text(p).c_str(), elo_text(lo).c_str(),
+      elo_text(hi).c_str());
   return 0;
 }
 

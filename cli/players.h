@@ -20,6 +20,18 @@ struct EngineSettings {
   std::int64_t seed = 1;
 };
 
+// The search configuration an engine's settings describe (UCT, rollouts).
+inline SearchConfig search_config_of(const EngineSettings& e) {
+  SearchConfig c;
+  c.rule = SelectionRule::kUcb1;
+  c.c_uct = static_cast<float>(e.c_uct);
+  c.expand_visits = e.expand_visits;
+  c.threads = e.threads;
+  c.max_memory = static_cast<std::size_t>(e.max_memory_mb) << 20;
+  c.seed = static_cast<std::uint64_t>(e.seed);
+  return c;
+}
+
 template <Game S>
 class Player {
  public:
@@ -49,7 +61,7 @@ template <Game S>
 class UctPlayer final : public Player<S> {
  public:
   explicit UctPlayer(const EngineSettings& e)
-      : settings_(e), mcts_(config_of(e), RolloutEvaluator{}) {}
+      : settings_(e), mcts_(search_config_of(e), RolloutEvaluator{}) {}
 
   Action choose(const S& state) override {
     if (!synced_ || !(mcts_.root_state().hash() == state.hash())) mcts_.set_root(state);
@@ -81,17 +93,6 @@ class UctPlayer final : public Player<S> {
   }
 
  private:
-  static SearchConfig config_of(const EngineSettings& e) {
-    SearchConfig c;
-    c.rule = SelectionRule::kUcb1;
-    c.c_uct = static_cast<float>(e.c_uct);
-    c.expand_visits = e.expand_visits;
-    c.threads = e.threads;
-    c.max_memory = static_cast<std::size_t>(e.max_memory_mb) << 20;
-    c.seed = static_cast<std::uint64_t>(e.seed);
-    return c;
-  }
-
   EngineSettings settings_;
   Mcts<S, RolloutEvaluator> mcts_;
   SearchSummary last_;

@@ -129,6 +129,24 @@ class UctGoPlayer final : public gtp::GoPlayer {
   bool synced_ = false;
 };
 
+// Uniform random moves that never fill a single-point eye of one's own
+// (the playout policy): a baseline opponent.
+class RandomGoPlayer final : public gtp::GoPlayer {
+ public:
+  explicit RandomGoPlayer(std::uint64_t seed) : rng_(seed) {}
+  go::Point genmove(
+      const go::State& state, go::Color color, const gtp::ThinkLimits&, bool* resign,
+      const std::function<bool(const std::vector<gtp::MoveInfo>&)>* analysis) override {
+    *resign = false;
+    const go::Point p = state.board().random_move(color, rng_);
+    if (analysis != nullptr) (*analysis)({});
+    return state.is_legal_move(color, p) ? p : go::kNoPoint;  // superko is the board's blind spot
+  }
+
+ private:
+  Rng rng_;
+};
+
 }  // namespace
 
 Command add_gtp_command(CLI::App& parent) {
@@ -152,7 +170,14 @@ Command add_gtp_command(CLI::App& parent) {
             g.version = ARBOR_VERSION;
             g.ownership_playouts = cfg->ownership_playouts;
             g.seed = static_cast<std::uint64_t>(cfg->engine.seed);
-            gtp::GtpEngine engine(std::make_unique<UctGoPlayer>(*cfg), g);
+            std::unique_ptr<gtp::GoPlayer> player;
+            if (cfg->engine.engine == "random") {
+              player =
+                  std::make_unique<RandomGoPlayer>(static_cast<std::uint64_t>(cfg->engine.seed));
+            } else {
+              player = std::make_unique<UctGoPlayer>(*cfg);
+            }
+            gtp::GtpEngine engine(std::move(player), g);
             engine.run(std::cin, std::cout);
             return 0;
           }};

@@ -50,6 +50,7 @@ const std::vector<std::string>& command_list() {
                                                     "cputime",
                                                     "gogui-analyze_commands",
                                                     "arbor-ownership",
+                                                    "arbor-visits",
                                                     "lz-analyze",
                                                     "lz-genmove_analyze",
                                                     "kata-analyze",
@@ -303,7 +304,27 @@ GtpEngine::Reply GtpEngine::dispatch(const std::string& cmd, const std::vector<s
     return {true, os.str()};
   }
   if (cmd == "gogui-analyze_commands")
-    return {true, "dboard/Ownership/arbor-ownership\nstring/Show Board/showboard"};
+    return {
+        true,
+        "dboard/Ownership/arbor-ownership\ngfx/Visits/arbor-visits\nstring/Show Board/showboard"};
+  if (cmd == "arbor-visits") {
+    // A one-second search from the current position, its visits as labels.
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<MoveInfo> last;
+    std::function<bool(const std::vector<MoveInfo>&)> collect =
+        [&](const std::vector<MoveInfo>& infos) {
+          last = infos;
+          return std::chrono::steady_clock::now() - start < std::chrono::seconds(1);
+        };
+    bool resign = false;
+    const int side = state_.color_to_move() == go::kBlack ? 0 : 1;
+    player_->genmove(state_, state_.color_to_move(), ThinkLimits{time_, clocks_[side], true},
+                     &resign, &collect);
+    std::string out = "LABEL";
+    for (const MoveInfo& m : last)
+      if (m.point != go::kNoPoint) out += " " + vertex(m.point) + " " + std::to_string(m.visits);
+    return {true, out};
+  }
   if (cmd == "arbor-ownership") {
     const go::Ownership own = go::estimate_ownership(state_, config_.ownership_playouts, rng_);
     std::ostringstream os;

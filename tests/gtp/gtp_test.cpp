@@ -142,6 +142,14 @@ TEST(Gtp, DeadStonesAreFoundByOwnership) {
   EXPECT_NE(alive.find("C4"), std::string::npos) << alive;
 }
 
+TEST(Gtp, VisitsAnalyzeCommandLabelsTheCandidates) {
+  auto e = make_engine();
+  EXPECT_NE(e.handle_line("gogui-analyze_commands").find("gfx/Visits/arbor-visits"),
+            std::string::npos);
+  // The scripted player reports A9 with 40 visits and a pass (not drawn).
+  EXPECT_EQ(e.handle_line("arbor-visits"), "= LABEL A9 40\n\n");
+}
+
 TEST(Gtp, TimeCommands) {
   auto e = make_engine();
   EXPECT_EQ(e.handle_line("time_settings 300 30 5"), "=\n\n");
@@ -229,7 +237,7 @@ TEST(Gtp, FuzzedCommandStreamsGetWellFormedReplies) {
     if (rng.uniform(8) == 0) line = std::to_string(rng.uniform(1000)) + " ";
     std::string cmd = commands[rng.uniform(static_cast<std::uint32_t>(commands.size()))];
     // Commands that write files or think for long are kept out of the fuzz.
-    if (cmd == "printsgf" || cmd == "loadsgf" || cmd == "quit" ||
+    if (cmd == "printsgf" || cmd == "loadsgf" || cmd == "quit" || cmd == "arbor-visits" ||
         cmd.find("analyze") != std::string::npos)
       cmd = "showboard";
     if (cmd == "final_score" || cmd == "final_status_list" || cmd == "arbor-ownership") {

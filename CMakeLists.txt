@@ -11,7 +11,9 @@ endif()
 
 option(ARBOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ARBOR_TSAN "Build with ThreadSanitizer (for the multi-threaded tests)" OFF)
-option(ARBOR_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+# On by default: the network's convolutions are several times faster with the
+# host's vector units (AVX2/AVX-512) than with the baseline x86-64 SSE2.
+option(ARBOR_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(ARBOR_TESTS "Build the GoogleTest suites" ON)
 option(ARBOR_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 
@@ -31,12 +33,18 @@ if(ARBOR_TSAN)
 endif()
 if(ARBOR_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12's own AVX-512 intrinsic headers trip -Wmaybe-uninitialized when
+  # Eigen inlines them (GCC bug 105593, fixed in GCC 13).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # The revision is read at configure time; `arbor version` prints it.
 execute_process(
@@ -51,6 +59,7 @@ endif()
 # One target per module, linked downwards only (DESIGN.md).
 add_subdirectory(core)
 add_subdirectory(games)
+add_subdirectory(nn)
 add_subdirectory(engine)
 add_subdirectory(gtp)
 add_subdirectory(cli)

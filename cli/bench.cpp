@@ -2,11 +2,13 @@
 //   arbor bench                    the search signature workload
 //   arbor bench playouts           light Go playouts per second
 //   arbor bench threads            UCT playouts/s, 1 against 2 threads, side by side
+//   arbor bench nn                 network positions/s and training samples/s
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 
+#include "cli/bench_nn.h"
 #include "cli/bench_search.h"
 #include "cli/command.h"
 #include "cli/options.h"
@@ -182,7 +184,26 @@ Command add_bench_command(CLI::App& parent) {
   options->add("seconds", &cfg->seconds, "Time per board size", 0.01, 3600.0);
   options->add("seed", &cfg->seed, "Seed of the playouts", 0,
                std::numeric_limits<std::int64_t>::max());
+  CLI::App* nnb = app->add_subcommand("nn", "Network forward positions/s and training samples/s");
+  auto ncfg = std::make_shared<NnBenchConfig>();
+  auto noptions = std::make_shared<Options>(*nnb);
+  noptions->add("preset", &ncfg->preset, "Net preset", {"tiny", "small", "medium", "all"});
+  noptions->add("size", &ncfg->size, "Board size (0: 9, 15 and 19)", 0, 64);
+  noptions->add("planes", &ncfg->planes, "Input planes", 1, 1024);
+  noptions->add("batches", &ncfg->batches, "Forward batch sizes, comma-separated");
+  noptions->add("train-batch", &ncfg->train_batch, "Training batch (0: no training figure)", 0,
+                65536);
+  noptions->add("seconds", &ncfg->seconds, "Seconds per figure", 0.01, 3600.0);
+  noptions->add("threads", &ncfg->threads, "Nets running at once, one per thread", 1, 64);
+  noptions->add("seed", &ncfg->seed, "Seed of the weights and inputs", 0,
+                std::numeric_limits<std::int64_t>::max());
   return {app, [=] {
+            if (nnb->parsed()) {
+              noptions->resolve();
+              if (noptions->print_config_requested())
+                return std::fputs(noptions->to_toml().c_str(), stdout), 0;
+              return run_nn_bench(*ncfg);
+            }
             if (timing->parsed()) {
               moptions->resolve();
               if (moptions->print_config_requested())

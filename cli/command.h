@@ -21,5 +21,6 @@ Command add_bench_command(CLI::App& parent);
 Command add_duel_command(CLI::App& parent);
 Command add_gtp_command(CLI::App& parent);
 Command add_match_command(CLI::App& parent);
+Command add_nn_command(CLI::App& parent);
 
 }  // namespace arbor::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   commands.push_back(arbor::cli::add_duel_command(app));
   commands.push_back(arbor::cli::add_gtp_command(app));
   commands.push_back(arbor::cli::add_match_command(app));
+  commands.push_back(arbor::cli::add_nn_command(app));
 
   // CLI11 would report a misspelt command as "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

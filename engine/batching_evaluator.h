@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/check.h"
+#include "engine/eval_cache.h"
 #include "games/game.h"
 #include "games/symmetry.h"
 
@@ -137,8 +138,10 @@ class BatchingEvaluator {
  public:
   static constexpr bool kGivesPriors = true;
 
-  BatchingEvaluator(std::shared_ptr<BatchQueue<Backend>> queue, bool random_symmetry)
-      : queue_(std::move(queue)), random_symmetry_(random_symmetry) {}
+  // `cache` may be null (no cache); it may be shared by many evaluators.
+  BatchingEvaluator(std::shared_ptr<BatchQueue<Backend>> queue, bool random_symmetry,
+                    std::shared_ptr<EvalCache> cache = nullptr)
+      : queue_(std::move(queue)), random_symmetry_(random_symmetry), cache_(std::move(cache)) {}
 
   Returns evaluate(const S& state, const ActionList& actions, std::span<float> priors, Rng& rng) {
     // Per-thread scratch, sized once: no allocation per evaluation.
@@ -147,6 +150,12 @@ class BatchingEvaluator {
     planes.resize(static_cast<std::size_t>(shape.size()));
     logits.resize(static_cast<std::size_t>(state.num_actions()));
     state.encode(planes);
+    std::uint64_t key = 0;
+    float v = 0;
+    if (cache_ && !priors.empty()) {
+      key = EvalCache::key_of(planes, actions.size());
+      if (cache_->lookup(key, priors, v)) return returns_of(state, v);
+    }
     int sym = 0;
     if (random_symmetry_ && state.num_symmetries() == kDihedralCount &&
         shape.height == shape.width) {
@@ -155,7 +164,7 @@ class BatchingEvaluator {
       transform_planes(shape, sym, planes, moved);
       std::swap(planes, moved);
     }
-    const float v = queue_->evaluate(planes.data(), logits.data());
+    v = queue_->evaluate(planes.data(), logits.data());
     if (!priors.empty()) {
       float top = -INFINITY;
       for (std::size_t i = 0; i < actions.size(); ++i)
@@ -168,16 +177,22 @@ class BatchingEvaluator {
         total += priors[i];
       }
       for (std::size_t i = 0; i < actions.size(); ++i) priors[i] /= total;
+      if (cache_) cache_->insert(key, priors, v);
     }
+    return returns_of(state, v);
+  }
+
+ private:
+  static Returns returns_of(const S& state, float v) {
     Returns r{};
     r[state.to_move()] = v;
     r[1 - state.to_move()] = -v;
     return r;
   }
 
- private:
   std::shared_ptr<BatchQueue<Backend>> queue_;
   bool random_symmetry_;
+  std::shared_ptr<EvalCache> cache_;
 };
 
 }  // namespace arbor

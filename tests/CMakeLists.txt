@@ -10,6 +10,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(games)
+add_subdirectory(nn)
 add_subdirectory(engine)
 add_subdirectory(gtp)
 add_subdirectory(cli)

@@ -144,6 +144,39 @@ TEST(Cli, PlaysGoInTheTerminal) {
   EXPECT_NE(r.out.find("not a legal move: 'Z9'"), std::string::npos) << r.out;
 }
 
+TEST(Cli, NnWritesInspectsAndEvaluatesWeightFiles) {
+  testing::TempDir dir;
+  const std::string net = dir.file("net.arbnn");
+  const auto init = run_process({kArbor, "nn", "init", "--out", net, "--preset", "tiny", "--planes",
+                                 "3", "--size", "5", "--tag", "test 5x5", "--seed", "4"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  EXPECT_NE(init.out.find("4x32 on 3x5x5 -> 26 actions"), std::string::npos) << init.out;
+  const auto info = run_process({kArbor, "nn", "info", net});
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_NE(info.out.find("tag: test 5x5"), std::string::npos) << info.out;
+  // Two positions of 3 x 5 x 5 zeros: 26 logits and a value each.
+  const std::string in = dir.file("in.bin"), out = dir.file("out.bin");
+  std::ofstream(in, std::ios::binary) << std::string(2 * 75 * 4, '\0');
+  const auto eval =
+      run_process({kArbor, "nn", "eval", "--model", net, "--inputs", in, "--out", out});
+  EXPECT_EQ(eval.exit_code, 0) << eval.err;
+  std::ifstream result(out, std::ios::binary | std::ios::ate);
+  EXPECT_EQ(static_cast<long>(result.tellg()), 2 * 27 * 4);
+  // A damaged file is an error message, not a crash.
+  {
+    std::fstream f(net, std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(100);
+    f.put('\x55');
+  }
+  const auto bad = run_process({kArbor, "nn", "info", net});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("checksum mismatch"), std::string::npos) << bad.err;
+  const auto odd = run_process(
+      {kArbor, "nn", "eval", "--model", dir.file("missing.arbnn"), "--inputs", in, "--out", out});
+  EXPECT_EQ(odd.exit_code, 1);
+  EXPECT_NE(odd.err.find("cannot open"), std::string::npos) << odd.err;
+}
+
 TEST(Cli, BenchPrintsASignature) {
   const auto r = run_process({kArbor, "bench"});
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -28,6 +28,7 @@ struct FakeNet {
   }
   void evaluate(const float* inputs, int batch, float* logits, float* values) {
     largest = std::max(largest, batch);
+    positions += batch;
     for (int b = 0; b < batch; ++b) {
       const float* in = inputs + b * 27;
       for (int c = 0; c < 9; ++c) logits[b * 9 + c] = logit(in, c);
@@ -35,6 +36,7 @@ struct FakeNet {
     }
   }
   int largest = 0;
+  long positions = 0;
 };
 
 // What the evaluator must return, computed directly.
@@ -72,6 +74,38 @@ TEST(BatchingEvaluator, GivesTheNetsPriorsAndValue) {
       ASSERT_NEAR(r[1 - s.to_move()], -v, 1e-6f);
     }
   }
+}
+
+TEST(BatchingEvaluator, CacheAnswersRepeatsWithoutTheNet) {
+  FakeNet net;
+  auto queue = std::make_shared<BatchQueue<FakeNet>>(
+      net, BatchingConfig{1, std::chrono::microseconds(0), false});
+  auto cache =
+      std::make_shared<EvalCache>(1 << 18);  // direct-mapped: ~98% of 4520 keys keep a slot
+  BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, false, cache);
+  Rng rng(1);
+  const auto positions = testing::reachable_positions(tictactoe::State{});
+  std::vector<std::vector<float>> first;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+      ActionList actions;
+      positions[k].legal_actions(actions);
+      std::vector<float> priors(actions.size());
+      const Returns r = eval.evaluate(positions[k], actions, priors, rng);
+      priors.push_back(r[positions[k].to_move()]);
+      if (pass == 0) {
+        first.push_back(priors);
+      } else {
+        ASSERT_EQ(priors, first[k]) << positions[k].to_string();
+      }
+    }
+    if (pass == 0) {
+      EXPECT_EQ(net.positions, static_cast<long>(positions.size()));
+    }
+  }
+  // The second pass came from the cache alone (a few slots may collide).
+  EXPECT_GE(cache->hits(), positions.size() * 9 / 10);
+  EXPECT_LE(net.positions, static_cast<long>(positions.size() * 11 / 10));
 }
 
 TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {

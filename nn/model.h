@@ -1,0 +1,120 @@
+// The residual policy-value network in training form: every layer's forward
+// and backward, BatchNorm with batch statistics and running averages. The
+// scalar type is a parameter so that gradient checks can run the very same
+// code in double precision.
+//
+// Shape (AlphaGo Zero): 3x3 conv stem, `blocks` residual blocks of two 3x3
+// convs, a policy head (1x1 conv, BN, ReLU, fully connected to the logits)
+// and a value head (1x1 conv, BN, ReLU, FC, ReLU, FC, tanh). Convs carry no
+// bias: the BatchNorm after each one has it.
+//
+// Inputs are [n][planes][height][width]; the heads' fully connected layers
+// read their features position-major (index = position * channels + channel).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "nn/buffer.h"
+#include "nn/net_config.h"
+#include "nn/winograd.h"
+
+namespace arbor::nn {
+
+template <class T>
+struct Tensor {
+  std::string name;
+  std::vector<int> shape;
+  Buffer<T> value;
+  Buffer<T> grad;      // empty for buffers (BatchNorm running statistics)
+  bool decay = false;  // takes part in the L2 term
+
+  bool trainable() const { return !grad.empty(); }
+  std::size_t size() const { return value.size(); }
+};
+
+inline constexpr double kBatchNormEpsilon = 1e-5;
+inline constexpr double kBatchNormMomentum = 0.1;
+
+template <class T>
+class PolicyValueNet {
+ public:
+  // All weights zero, BatchNorm the identity; call init() for a fresh net.
+  explicit PolicyValueNet(const NetConfig& config);
+
+  // He-normal weights from the seed.
+  void init(Rng& rng);
+
+  const NetConfig& config() const { return config_; }
+  std::vector<Tensor<T>>& tensors() { return tensors_; }
+  const std::vector<Tensor<T>>& tensors() const { return tensors_; }
+  // Throws NnError for an unknown name.
+  Tensor<T>& tensor(const std::string& name);
+  const Tensor<T>& tensor(const std::string& name) const;
+  std::size_t parameter_count() const;
+
+  // After writing to any tensor's values (an optimizer step, a load).
+  void weights_changed();
+
+  // logits [n][num_actions], values [n] (tanh, the mover's view). Training
+  // mode normalises by the batch statistics, updates the running ones and
+  // keeps what backward() needs; otherwise the running ones are used.
+  void forward(std::span<const T> inputs, int n, std::span<T> logits, std::span<T> values,
+               bool training);
+  // Accumulates into every trainable tensor's grad the gradient of a loss
+  // whose derivatives by the last training forward's outputs are given.
+  void backward(std::span<const T> dlogits, std::span<const T> dvalues);
+  void zero_grad();
+
+  // c * sum of squares of the decayed weights; add_l2_gradient adds its
+  // gradient (2 c w) to the grads.
+  double l2_penalty(double c) const;
+  void add_l2_gradient(double c);
+
+ private:
+  struct Conv {
+    int weight = -1;
+    Conv3x3<T> forward;
+    Conv3x3<T> transposed;  // its forward is the gradient by the input
+  };
+  struct Norm {
+    int gamma = -1, beta = -1, mean = -1, var = -1;
+    Buffer<T> xhat, inv_std;  // from the last training forward
+  };
+  struct Block {
+    Conv conv1, conv2;
+    Norm bn1, bn2;
+    const Buffer<T>* in = nullptr;  // the previous block's out, or the stem's
+    Buffer<T> c1, r1, c2, out;      // activations of the last forward
+  };
+
+  int add(const std::string& name, std::vector<int> shape, bool trainable, bool decay);
+  Norm add_norm(const std::string& prefix, int channels);
+  Conv add_conv3(const std::string& name, int cin, int cout);
+  void norm_forward(Norm& bn, const Buffer<T>& x, int rows, int channels, Buffer<T>& y,
+                    bool training);
+  void norm_backward(Norm& bn, Buffer<T>& dy, int rows, int channels);
+
+  NetConfig config_;
+  std::vector<Tensor<T>> tensors_;
+  Conv stem_;
+  Norm stem_bn_;
+  std::vector<Block> blocks_;
+  int policy_conv_ = -1, policy_fc_w_ = -1, policy_fc_b_ = -1;
+  int value_conv_ = -1, value_fc1_w_ = -1, value_fc1_b_ = -1, value_fc2_w_ = -1, value_fc2_b_ = -1;
+  Norm policy_bn_, value_bn_;
+
+  // The last forward's batch and activations.
+  int n_ = 0;
+  Buffer<T> x0_, c0_, a0_;
+  Buffer<T> pc_, pr_, vc_, vr_, vh_, v_;
+  // Gradient buffers, kept so that a training step allocates nothing.
+  Buffer<T> dtrunk_, d1_, d2_, dpre_, dh_, dvr_, dpr_;
+};
+
+extern template class PolicyValueNet<float>;
+extern template class PolicyValueNet<double>;
+
+}  // namespace arbor::nn

@@ -1,0 +1,67 @@
+// First-order optimizers over a network's trainable tensors, learning-rate
+// schedules and global-norm gradient clipping. The state (moments and the
+// step count) is plain data so that a weight file can carry it and training
+// resumes exactly where it stopped.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nn/model.h"
+
+namespace arbor::nn {
+
+struct LrSchedule {
+  enum class Kind { kConstant, kStep, kCosine };
+  Kind kind = Kind::kConstant;
+  double base = 0.01;
+  int warmup_steps = 0;   // linear ramp from 0 to base
+  int step_every = 1000;  // kStep: multiply by step_gamma every step_every steps
+  double step_gamma = 0.1;
+  int total_steps = 0;  // kCosine: reaches min_lr at total_steps
+  double min_lr = 0;
+
+  double at(long step) const;
+};
+
+enum class OptimizerKind { kSgd, kAdam };
+
+struct OptimizerConfig {
+  OptimizerKind kind = OptimizerKind::kSgd;
+  LrSchedule lr;
+  double momentum = 0.9;                              // SGD: v = momentum v + g, w -= lr v
+  double beta1 = 0.9, beta2 = 0.999, epsilon = 1e-8;  // Adam
+  double clip_norm = 0;                               // 0: no clipping
+};
+
+// Parses "sgd" / "adam" and "constant" / "step" / "cosine"; throws NnError.
+OptimizerKind optimizer_kind(const std::string& name);
+LrSchedule::Kind schedule_kind(const std::string& name);
+std::string to_string(OptimizerKind kind);
+
+class Optimizer {
+ public:
+  Optimizer(const OptimizerConfig& config, const PolicyValueNet<float>& net);
+
+  // Clips the gradients (if configured), updates every trainable tensor and
+  // refreshes the net. Returns the gradient norm before clipping.
+  double step(PolicyValueNet<float>& net);
+
+  long steps() const { return step_; }
+  double learning_rate() const { return config_.lr.at(step_); }
+  const OptimizerConfig& config() const { return config_; }
+
+  // The state, one slot per trainable tensor in the net's order: SGD keeps
+  // one moment (velocity), Adam two.
+  int moments_per_tensor() const { return config_.kind == OptimizerKind::kAdam ? 2 : 1; }
+  std::vector<Buffer<float>>& state() { return state_; }
+  const std::vector<Buffer<float>>& state() const { return state_; }
+  void set_steps(long steps) { step_ = steps; }
+
+ private:
+  OptimizerConfig config_;
+  long step_ = 0;
+  std::vector<Buffer<float>> state_;
+};
+
+}  // namespace arbor::nn

@@ -1,0 +1,53 @@
+#include "nn/training.h"
+
+namespace arbor::nn {
+
+void TrainingBatch::resize(const NetConfig& config, int n, bool with_legal) {
+  size = n;
+  inputs.assign(static_cast<std::size_t>(n) * config.input_size(), 0.0f);
+  policy.assign(static_cast<std::size_t>(n) * config.num_actions, 0.0f);
+  value.assign(static_cast<std::size_t>(n), 0.0f);
+  legal.assign(with_legal ? static_cast<std::size_t>(n) * config.num_actions : 0, 1);
+}
+
+namespace {
+struct Outputs {
+  Buffer<float> logits, values, dlogits, dvalues;
+};
+
+LossTerms forward_loss(PolicyValueNet<float>& net, const TrainingBatch& batch, double l2,
+                       bool training, Outputs& o) {
+  const NetConfig& c = net.config();
+  const auto n = static_cast<std::size_t>(batch.size);
+  o.logits.resize(n * c.num_actions);
+  o.dlogits.resize(n * c.num_actions);
+  o.values.resize(n);
+  o.dvalues.resize(n);
+  net.forward(batch.inputs, batch.size, o.logits, o.values, training);
+  LossTerms loss =
+      policy_value_loss<float>(o.logits, o.values, batch.policy, batch.value, batch.legal,
+                               batch.size, c.num_actions, o.dlogits, o.dvalues);
+  loss.l2 = net.l2_penalty(l2);
+  return loss;
+}
+}  // namespace
+
+StepReport train_step(PolicyValueNet<float>& net, Optimizer& optimizer, const TrainingBatch& batch,
+                      double l2) {
+  thread_local Outputs o;
+  StepReport report;
+  report.learning_rate = optimizer.learning_rate();
+  report.loss = forward_loss(net, batch, l2, true, o);
+  net.zero_grad();
+  net.backward(o.dlogits, o.dvalues);
+  net.add_l2_gradient(l2);
+  report.grad_norm = optimizer.step(net);
+  return report;
+}
+
+LossTerms evaluate_loss(PolicyValueNet<float>& net, const TrainingBatch& batch, double l2) {
+  Outputs o;
+  return forward_loss(net, batch, l2, false, o);
+}
+
+}  // namespace arbor::nn

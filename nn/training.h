@@ -1,0 +1,37 @@
+// One optimisation step of the policy-value net on a batch of (planes, pi, z).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "nn/buffer.h"
+#include "nn/loss.h"
+#include "nn/model.h"
+#include "nn/optimizer.h"
+
+namespace arbor::nn {
+
+struct TrainingBatch {
+  int size = 0;
+  Buffer<float> inputs;             // [size][planes][height][width]
+  Buffer<float> policy;             // [size][num_actions], each row sums to 1
+  Buffer<float> value;              // [size], z from the mover's view
+  std::vector<std::uint8_t> legal;  // [size][num_actions] or empty (all legal)
+
+  void resize(const NetConfig& config, int n, bool with_legal);
+};
+
+struct StepReport {
+  LossTerms loss;
+  double grad_norm = 0;
+  double learning_rate = 0;
+};
+
+// Forward in training mode, loss, backward, L2 as weight decay, update.
+StepReport train_step(PolicyValueNet<float>& net, Optimizer& optimizer, const TrainingBatch& batch,
+                      double l2);
+
+// The loss on a batch with the running BatchNorm statistics, no update.
+LossTerms evaluate_loss(PolicyValueNet<float>& net, const TrainingBatch& batch, double l2);
+
+}  // namespace arbor::nn

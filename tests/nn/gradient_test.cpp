@@ -1,0 +1,170 @@
+// Finite-difference checks of the whole network's gradient, tensor by tensor
+// (so every layer's backward is checked through the layers above it), in
+// double precision through the same code as the float network; and the
+// forward against the direct-loop reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rng.h"
+#include "nn/loss.h"
+#include "nn/model.h"
+#include "tests/support/naive_net.h"
+
+namespace arbor::nn {
+namespace {
+
+NetConfig tiny_config() {
+  NetConfig c;
+  c.input_planes = 3;
+  c.height = 4;
+  c.width = 5;
+  c.num_actions = 21;
+  c.blocks = 2;
+  c.channels = 3;
+  c.policy_channels = 2;
+  c.value_channels = 1;
+  c.value_hidden = 4;
+  return c;
+}
+
+struct Targets {
+  std::vector<double> inputs;
+  std::vector<float> pi, z;
+  std::vector<std::uint8_t> legal;
+};
+
+Targets random_targets(const NetConfig& c, int n, Rng& rng) {
+  Targets t;
+  for (int i = 0; i < n * c.input_size(); ++i) t.inputs.push_back(rng.uniform_double() * 2 - 1);
+  t.legal.assign(static_cast<std::size_t>(n) * c.num_actions, 1);
+  t.pi.assign(t.legal.size(), 0.0f);
+  for (int s = 0; s < n; ++s) {
+    const std::size_t row = static_cast<std::size_t>(s) * c.num_actions;
+    float sum = 0;
+    for (int a = 0; a < c.num_actions; ++a) {
+      if (rng.uniform(4) == 0) {
+        t.legal[row + a] = 0;
+        continue;
+      }
+      t.pi[row + a] = static_cast<float>(rng.uniform_double());
+      sum += t.pi[row + a];
+    }
+    for (int a = 0; a < c.num_actions; ++a) t.pi[row + a] /= sum;
+    t.z.push_back(rng.uniform(3) == 0 ? 0.0f : (rng.uniform(2) ? 1.0f : -1.0f));
+  }
+  return t;
+}
+
+constexpr double kL2 = 1e-3;
+
+double loss_of(PolicyValueNet<double>& net, const Targets& t, int n, std::vector<double>* dlogits,
+               std::vector<double>* dvalues) {
+  const NetConfig& c = net.config();
+  std::vector<double> logits(static_cast<std::size_t>(n) * c.num_actions), values(n);
+  std::vector<double> dl(logits.size()), dv(values.size());
+  net.forward(t.inputs, n, logits, values, true);
+  const LossTerms loss =
+      policy_value_loss<double>(logits, values, t.pi, t.z, t.legal, n, c.num_actions, dl, dv);
+  if (dlogits) *dlogits = dl;
+  if (dvalues) *dvalues = dv;
+  return loss.policy + loss.value + net.l2_penalty(kL2);
+}
+
+TEST(NetGradient, EveryTensorMatchesFiniteDifferences) {
+  const NetConfig c = tiny_config();
+  Rng rng(7);
+  PolicyValueNet<double> net(c);
+  net.init(rng);
+  // Non-trivial BatchNorm affine parameters, so their gradients matter.
+  for (auto& t : net.tensors())
+    if (t.name.ends_with(".gamma") || t.name.ends_with(".beta"))
+      for (double& v : t.value) v = 0.5 + rng.uniform_double();
+  net.weights_changed();
+  const int n = 3;
+  const Targets targets = random_targets(c, n, rng);
+  std::vector<double> dl, dv;
+  loss_of(net, targets, n, &dl, &dv);
+  net.zero_grad();
+  net.backward(dl, dv);
+  net.add_l2_gradient(kL2);
+
+  int checked = 0;
+  for (auto& t : net.tensors()) {
+    if (!t.trainable()) continue;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double saved = t.value[i];
+      const double eps = 1e-6;
+      t.value[i] = saved + eps;
+      net.weights_changed();
+      const double up = loss_of(net, targets, n, nullptr, nullptr);
+      t.value[i] = saved - eps;
+      net.weights_changed();
+      const double down = loss_of(net, targets, n, nullptr, nullptr);
+      t.value[i] = saved;
+      const double numeric = (up - down) / (2 * eps);
+      const double analytic = t.grad[i];
+      ASSERT_NEAR(analytic, numeric, 1e-6 + 1e-5 * std::abs(numeric)) << t.name << "[" << i << "]";
+      ++checked;
+    }
+  }
+  net.weights_changed();
+  EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
+}
+
+TEST(NetGradient, LossGradientByLogitsIsSoftmaxMinusTarget) {
+  // One position, three actions, the middle one illegal: p = softmax over {0, 2}.
+  const std::vector<double> logits{1.0, 5.0, 2.0}, values{0.5};
+  const std::vector<float> pi{0.25f, 0.0f, 0.75f}, z{-1.0f};
+  const std::vector<std::uint8_t> legal{1, 0, 1};
+  std::vector<double> dl(3), dv(1);
+  const LossTerms loss = policy_value_loss<double>(logits, values, pi, z, legal, 1, 3, dl, dv);
+  const double p0 = std::exp(1.0) / (std::exp(1.0) + std::exp(2.0)), p2 = 1 - p0;
+  EXPECT_NEAR(loss.policy, -(0.25 * std::log(p0) + 0.75 * std::log(p2)), 1e-12);
+  EXPECT_NEAR(loss.value, 2.25, 1e-12);
+  EXPECT_NEAR(dl[0], p0 - 0.25, 1e-12);
+  EXPECT_EQ(dl[1], 0.0);
+  EXPECT_NEAR(dl[2], p2 - 0.75, 1e-12);
+  EXPECT_NEAR(dv[0], 3.0, 1e-12);
+}
+
+void randomise_running_statistics(PolicyValueNet<float>& net, Rng& rng) {
+  for (auto& t : net.tensors()) {
+    if (t.name.ends_with(".mean"))
+      for (float& v : t.value) v = static_cast<float>(rng.uniform_double() - 0.5);
+    if (t.name.ends_with(".var"))
+      for (float& v : t.value) v = static_cast<float>(0.5 + rng.uniform_double());
+    if (t.name.ends_with(".gamma") || t.name.ends_with(".beta"))
+      for (float& v : t.value) v = static_cast<float>(0.5 + rng.uniform_double());
+  }
+  net.weights_changed();
+}
+
+TEST(NetForward, MatchesDirectLoopsOnRandomWeights) {
+  for (const int size : {9, 7}) {
+    NetConfig c;
+    c.input_planes = 5;
+    c.height = size;
+    c.width = size;
+    c.num_actions = size * size + 1;
+    c.blocks = 3;
+    c.channels = 16;
+    Rng rng(static_cast<std::uint64_t>(size));
+    PolicyValueNet<float> net(c);
+    net.init(rng);
+    randomise_running_statistics(net, rng);
+    const int n = 3;
+    std::vector<double> inputs(static_cast<std::size_t>(n) * c.input_size());
+    for (double& v : inputs) v = rng.uniform(2);
+    const std::vector<float> fin(inputs.begin(), inputs.end());
+    std::vector<float> logits(static_cast<std::size_t>(n) * c.num_actions), values(n);
+    net.forward(fin, n, logits, values, false);
+    const auto [ref_logits, ref_values] = testing::naive_forward(net, inputs, n);
+    for (std::size_t i = 0; i < logits.size(); ++i)
+      ASSERT_NEAR(logits[i], ref_logits[i], 1e-4) << i;
+    for (int s = 0; s < n; ++s) ASSERT_NEAR(values[s], ref_values[s], 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace arbor::nn

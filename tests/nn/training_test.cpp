@@ -1,0 +1,205 @@
+// Training end to end: the net learns tic-tac-toe's exact minimax targets;
+// folding BatchNorm for inference changes nothing; the same seed trains the
+// same weights; the learning-rate schedules have their defined shapes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/rng.h"
+#include "games/tictactoe.h"
+#include "nn/inference.h"
+#include "nn/training.h"
+#include "tests/support/minimax.h"
+#include "tests/support/naive_net.h"
+
+namespace arbor::nn {
+namespace {
+
+struct Dataset {
+  NetConfig config;
+  TrainingBatch all;
+  std::vector<std::vector<Action>> optimal;
+  double entropy = 0;  // mean entropy of the policy targets: the floor of the policy loss
+};
+
+Dataset tictactoe_dataset(int count) {
+  Dataset d;
+  d.config.input_planes = 3;
+  d.config.height = d.config.width = 3;
+  d.config.num_actions = 9;
+  d.config.blocks = 2;
+  d.config.channels = 16;
+  d.config.value_hidden = 32;
+  auto positions = testing::reachable_positions(tictactoe::State());
+  Rng rng(2024);
+  std::shuffle(positions.begin(), positions.end(), rng);
+  positions.resize(static_cast<std::size_t>(count));
+  testing::Minimax<tictactoe::State> solver;
+  d.all.resize(d.config, count, true);
+  for (int i = 0; i < count; ++i) {
+    const tictactoe::State& s = positions[static_cast<std::size_t>(i)];
+    s.encode(std::span<float>(d.all.inputs.data() + i * 27, 27));
+    ActionList legal;
+    s.legal_actions(legal);
+    for (int a = 0; a < 9; ++a) d.all.legal[i * 9 + a] = 0;
+    for (Action a : legal) d.all.legal[i * 9 + a] = 1;
+    const auto best = solver.optimal_actions(s);
+    for (Action a : best) d.all.policy[i * 9 + a] = 1.0f / static_cast<float>(best.size());
+    d.entropy += std::log(static_cast<double>(best.size())) / count;
+    d.all.value[i] = solver.value(s);
+    d.optimal.push_back(best);
+  }
+  return d;
+}
+
+TrainingBatch sample(const TrainingBatch& all, const NetConfig& c, int n, Rng& rng) {
+  TrainingBatch b;
+  b.resize(c, n, true);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(rng.uniform(static_cast<std::uint32_t>(all.size)));
+    std::copy_n(all.inputs.begin() + k * 27, 27, b.inputs.begin() + i * 27);
+    std::copy_n(all.policy.begin() + k * 9, 9, b.policy.begin() + i * 9);
+    std::copy_n(all.legal.begin() + k * 9, 9, b.legal.begin() + i * 9);
+    b.value[i] = all.value[k];
+  }
+  return b;
+}
+
+TEST(Training, LearnsTicTacToeMinimaxTargets) {
+  const Dataset d = tictactoe_dataset(300);
+  Rng rng(1);
+  PolicyValueNet<float> net(d.config);
+  net.init(rng);
+  OptimizerConfig oc;
+  oc.kind = OptimizerKind::kAdam;
+  oc.lr.base = 3e-3;
+  oc.lr.kind = LrSchedule::Kind::kCosine;
+  oc.lr.total_steps = 1500;
+  oc.lr.min_lr = 1e-4;
+  Optimizer opt(oc, net);
+  const LossTerms before = evaluate_loss(net, d.all, 1e-4);
+  for (int step = 0; step < 1500; ++step)
+    train_step(net, opt, sample(d.all, d.config, 64, rng), 1e-4);
+  const LossTerms after = evaluate_loss(net, d.all, 1e-4);
+  EXPECT_LT(after.policy - d.entropy, 0.15) << "before " << before.policy << " floor " << d.entropy;
+  EXPECT_LT(after.value, 0.05) << "before " << before.value;
+
+  // The greedy move is an optimal one almost everywhere.
+  InferenceNet inf(net, 300);
+  std::vector<float> logits(300 * 9), values(300);
+  inf.evaluate(d.all.inputs.data(), 300, logits.data(), values.data());
+  int right = 0;
+  for (int i = 0; i < 300; ++i) {
+    int best = -1;
+    for (int a = 0; a < 9; ++a)
+      if (d.all.legal[i * 9 + a] && (best < 0 || logits[i * 9 + a] > logits[i * 9 + best]))
+        best = a;
+    right += std::find(d.optimal[i].begin(), d.optimal[i].end(), best) != d.optimal[i].end();
+  }
+  EXPECT_GE(right, 290);
+}
+
+NetConfig go_like(int size, int planes) {
+  NetConfig c;
+  c.input_planes = planes;
+  c.height = c.width = size;
+  c.num_actions = size * size + 1;
+  c.blocks = 2;
+  c.channels = 32;
+  return c;
+}
+
+TEST(Training, FoldedInferenceMatchesTrainingNetInEvalMode) {
+  for (const int size : {9, 19, 6}) {
+    const NetConfig c = go_like(size, 17);
+    Rng rng(static_cast<std::uint64_t>(size));
+    PolicyValueNet<float> net(c);
+    net.init(rng);
+    Optimizer opt(OptimizerConfig{}, net);
+    TrainingBatch b;
+    b.resize(c, 16, false);
+    for (float& v : b.inputs) v = static_cast<float>(rng.uniform(2));
+    for (int s = 0; s < 16; ++s) {
+      b.policy[static_cast<std::size_t>(s) * c.num_actions] = 1;
+      b.value[s] = 1;
+    }
+    for (int i = 0; i < 5; ++i) train_step(net, opt, b, 1e-4);  // running statistics move
+    std::vector<float> ref_logits(16 * static_cast<std::size_t>(c.num_actions)), ref_values(16);
+    net.forward(b.inputs, 16, ref_logits, ref_values, false);
+    InferenceNet inf(net, 5);  // 16 positions: chunks of 5, 5, 5, 1
+    std::vector<float> logits(ref_logits.size()), values(16);
+    inf.evaluate(b.inputs.data(), 16, logits.data(), values.data());
+    for (std::size_t i = 0; i < logits.size(); ++i)
+      ASSERT_NEAR(logits[i], ref_logits[i], 1e-4) << size;
+    for (int s = 0; s < 16; ++s) ASSERT_NEAR(values[s], ref_values[s], 1e-4);
+    // And both against the direct-loop reference.
+    const std::vector<double> din(b.inputs.begin(), b.inputs.begin() + 2 * c.input_size());
+    const auto [naive_logits, naive_values] = testing::naive_forward(net, din, 2);
+    for (std::size_t i = 0; i < naive_logits.size(); ++i)
+      ASSERT_NEAR(logits[i], naive_logits[i], 1e-4);
+    for (int s = 0; s < 2; ++s) ASSERT_NEAR(values[s], naive_values[s], 1e-4);
+  }
+}
+
+TEST(Training, SameSeedSameWeights) {
+  const Dataset d = tictactoe_dataset(64);
+  auto train = [&] {
+    Rng rng(77);
+    PolicyValueNet<float> net(d.config);
+    net.init(rng);
+    Optimizer opt(OptimizerConfig{}, net);
+    for (int i = 0; i < 20; ++i) train_step(net, opt, sample(d.all, d.config, 16, rng), 1e-4);
+    return net.tensors();
+  };
+  const auto a = train(), b = train();
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].value, b[i].value) << a[i].name;
+}
+
+TEST(Training, GradientClippingBoundsTheStep) {
+  const Dataset d = tictactoe_dataset(32);
+  Rng rng(5);
+  PolicyValueNet<float> net(d.config);
+  net.init(rng);
+  OptimizerConfig oc;
+  oc.momentum = 0;
+  oc.lr.base = 1.0;
+  oc.clip_norm = 1e-3;
+  Optimizer opt(oc, net);
+  const auto before = net.tensors();
+  const StepReport r = train_step(net, opt, d.all, 0);
+  EXPECT_GT(r.grad_norm, 1e-3);
+  double moved = 0;
+  for (std::size_t i = 0; i < before.size(); ++i)
+    if (before[i].trainable())
+      for (std::size_t k = 0; k < before[i].size(); ++k) {
+        const double dlt = net.tensors()[i].value[k] - before[i].value[k];
+        moved += dlt * dlt;
+      }
+  EXPECT_NEAR(std::sqrt(moved), 1e-3, 1e-5);  // lr 1 x the clipped norm
+}
+
+TEST(LrSchedule, ShapesAreAsDefined) {
+  LrSchedule s;
+  s.base = 0.1;
+  EXPECT_DOUBLE_EQ(s.at(0), 0.1);
+  s.kind = LrSchedule::Kind::kStep;
+  s.step_every = 100;
+  s.step_gamma = 0.5;
+  EXPECT_DOUBLE_EQ(s.at(99), 0.1);
+  EXPECT_DOUBLE_EQ(s.at(100), 0.05);
+  EXPECT_DOUBLE_EQ(s.at(250), 0.025);
+  s.kind = LrSchedule::Kind::kCosine;
+  s.total_steps = 1000;
+  s.min_lr = 0.0;
+  s.warmup_steps = 10;
+  EXPECT_DOUBLE_EQ(s.at(0), 0.01);  // warm-up: 1/10 of base
+  EXPECT_DOUBLE_EQ(s.at(10), 0.1);
+  EXPECT_NEAR(s.at(505), 0.05, 1e-12);
+  EXPECT_NEAR(s.at(1000), 0.0, 1e-12);
+  EXPECT_THROW(optimizer_kind("rmsprop"), NnError);
+  EXPECT_THROW(schedule_kind("linear"), NnError);
+}
+
+}  // namespace
+}  // namespace arbor::nn

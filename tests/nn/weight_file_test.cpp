@@ -1,0 +1,218 @@
+// The weight file: exact round trips (weights, outputs, optimizer state so
+// that training resumes bit for bit), and clear errors for every kind of
+// damage, including a mutation sweep that the sanitizer build runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/rng.h"
+#include "nn/inference.h"
+#include "nn/training.h"
+#include "nn/weight_file.h"
+#include "tests/support/process.h"
+
+namespace arbor::nn {
+namespace {
+
+NetConfig small_config() {
+  NetConfig c;
+  c.input_planes = 4;
+  c.height = 5;
+  c.width = 5;
+  c.num_actions = 26;
+  c.blocks = 2;
+  c.channels = 8;
+  c.value_hidden = 16;
+  return c;
+}
+
+TrainingBatch random_batch(const NetConfig& c, int n, Rng& rng) {
+  TrainingBatch b;
+  b.resize(c, n, false);
+  for (float& v : b.inputs) v = static_cast<float>(rng.uniform(2));
+  for (int s = 0; s < n; ++s) {
+    b.policy[static_cast<std::size_t>(s) * c.num_actions +
+             rng.uniform(static_cast<std::uint32_t>(c.num_actions))] = 1;
+    b.value[s] = rng.uniform(2) ? 1.0f : -1.0f;
+  }
+  return b;
+}
+
+std::string expect_error(const std::string& bytes) {
+  try {
+    parse_net(bytes, "net.arbnn");
+  } catch (const NnError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "damaged file was accepted";
+  return "";
+}
+
+// Rewrites the size field and the checksum, so the parser itself meets the damage.
+std::string reseal(std::string bytes) {
+  const std::uint64_t size = bytes.size();
+  for (int i = 0; i < 8; ++i) bytes[12 + i] = static_cast<char>((size >> (8 * i)) & 0xFF);
+  // The CRC is recomputed by serializing nothing: borrow parse's rule.
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i + 4 < bytes.size(); ++i) {
+    c ^= static_cast<unsigned char>(bytes[i]);
+    for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  c ^= 0xFFFFFFFFu;
+  for (int i = 0; i < 4; ++i)
+    bytes[bytes.size() - 4 + i] = static_cast<char>((c >> (8 * i)) & 0xFF);
+  return bytes;
+}
+
+TEST(WeightFile, RoundTripKeepsEveryBitAndTheOutputs) {
+  const NetConfig c = small_config();
+  Rng rng(3);
+  PolicyValueNet<float> net(c);
+  net.init(rng);
+  testing::TempDir dir;
+  const std::string path = dir.path() + "/net.arbnn";
+  save_net(path, net, "test 5x5");
+  const LoadedNet loaded = load_net(path);
+  EXPECT_EQ(loaded.tag, "test 5x5");
+  EXPECT_EQ(loaded.net->config(), c);
+  EXPECT_FALSE(loaded.optimizer.has_value());
+  for (std::size_t i = 0; i < net.tensors().size(); ++i)
+    EXPECT_EQ(net.tensors()[i].value, loaded.net->tensors()[i].value) << net.tensors()[i].name;
+  InferenceNet a(net, 4), b(*loaded.net, 4);
+  const TrainingBatch batch = random_batch(c, 4, rng);
+  std::vector<float> la(4 * 26), lb(4 * 26), va(4), vb(4);
+  a.evaluate(batch.inputs.data(), 4, la.data(), va.data());
+  b.evaluate(batch.inputs.data(), 4, lb.data(), vb.data());
+  EXPECT_EQ(la, lb);
+  EXPECT_EQ(va, vb);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(WeightFile, OptimizerStateResumesTrainingExactly) {
+  const NetConfig c = small_config();
+  for (const OptimizerKind kind : {OptimizerKind::kSgd, OptimizerKind::kAdam}) {
+    OptimizerConfig oc;
+    oc.kind = kind;
+    oc.lr.base = kind == OptimizerKind::kAdam ? 1e-3 : 0.05;
+    Rng rng(11);
+    PolicyValueNet<float> straight(c);
+    straight.init(rng);
+    std::vector<TrainingBatch> batches;
+    for (int i = 0; i < 6; ++i) batches.push_back(random_batch(c, 8, rng));
+    const std::string start = serialize_net(straight, "t");
+    Optimizer opt(oc, straight);
+    for (int i = 0; i < 6; ++i) train_step(straight, opt, batches[i], 1e-4);
+
+    LoadedNet resumed = parse_net(start, "start");
+    Optimizer first(oc, *resumed.net);
+    for (int i = 0; i < 3; ++i) train_step(*resumed.net, first, batches[i], 1e-4);
+    LoadedNet middle = parse_net(serialize_net(*resumed.net, "t", &first), "middle");
+    ASSERT_TRUE(middle.optimizer.has_value());
+    Optimizer second = middle.restore_optimizer(oc);
+    EXPECT_EQ(second.steps(), 3);
+    for (int i = 3; i < 6; ++i) train_step(*middle.net, second, batches[i], 1e-4);
+    for (std::size_t i = 0; i < straight.tensors().size(); ++i)
+      ASSERT_EQ(straight.tensors()[i].value, middle.net->tensors()[i].value)
+          << straight.tensors()[i].name;
+    OptimizerConfig other = oc;
+    other.kind = kind == OptimizerKind::kAdam ? OptimizerKind::kSgd : OptimizerKind::kAdam;
+    EXPECT_THROW(middle.restore_optimizer(other), NnError);
+  }
+}
+
+TEST(WeightFile, DamageIsReportedByName) {
+  const NetConfig c = small_config();
+  Rng rng(5);
+  PolicyValueNet<float> net(c);
+  net.init(rng);
+  const std::string good = serialize_net(net, "test 5x5");
+
+  EXPECT_NE(expect_error("hello world, not weights").find("not an Arbor weight file"),
+            std::string::npos);
+  EXPECT_NE(expect_error(good.substr(0, good.size() / 2)).find("truncated"), std::string::npos);
+  EXPECT_NE(expect_error(good.substr(0, 10)).find("truncated"), std::string::npos);
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x10;
+  EXPECT_NE(expect_error(flipped).find("checksum mismatch"), std::string::npos);
+  std::string version = good;
+  version[8] = 7;
+  EXPECT_NE(expect_error(reseal(version)).find("version 7 is not supported"), std::string::npos);
+  std::string longer = good + "xx";
+  EXPECT_NE(expect_error(longer).find("damaged"), std::string::npos);
+  // A net of another architecture: the tensor list no longer matches.
+  std::string channels = good;
+  channels[24 + 5 * 4] = 9;  // channels field: 8 -> 9
+  EXPECT_NE(expect_error(reseal(channels)).find("where the architecture expects"),
+            std::string::npos);
+  // A non-finite weight.
+  std::string nan = good;
+  const std::size_t last_float = good.size() - 4 - 4 - 4;  // before optimizer flag and CRC
+  nan[last_float + 3] = static_cast<char>(0x7F);
+  nan[last_float + 2] = static_cast<char>(0xC0);
+  EXPECT_NE(expect_error(reseal(nan)).find("non-finite"), std::string::npos);
+}
+
+TEST(WeightFile, WrongGameOrShapeIsRefused) {
+  const NetConfig c = small_config();
+  PolicyValueNet<float> net(c);
+  const LoadedNet loaded = parse_net(serialize_net(net, "go 5x5 4"), "net");
+  EXPECT_NO_THROW(check_compatible(loaded, "net", 4, 5, 5, 26, "go 5x5 4"));
+  try {
+    check_compatible(loaded, "net", 4, 5, 5, 26, "gomoku 5x5 4");
+    ADD_FAILURE();
+  } catch (const NnError& e) {
+    EXPECT_NE(std::string(e.what()).find("trained for 'go 5x5 4', not for 'gomoku 5x5 4'"),
+              std::string::npos);
+  }
+  EXPECT_THROW(check_compatible(loaded, "net", 17, 5, 5, 26, "go 5x5 4"), NnError);
+  EXPECT_THROW(check_compatible(loaded, "net", 4, 9, 9, 82, "go 5x5 4"), NnError);
+}
+
+TEST(WeightFile, MissingFileIsAClearError) {
+  try {
+    load_net("/nonexistent/dir/net.arbnn");
+    ADD_FAILURE();
+  } catch (const NnError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/net.arbnn: cannot open"),
+              std::string::npos);
+  }
+}
+
+// Every truncation, and byte flips at many offsets both raw (caught by the
+// checksum) and resealed (so the parser's own bounds checks meet them):
+// each gives an NnError or a valid net, never a crash or an out-of-bounds
+// read (the sanitizer build runs this).
+TEST(WeightFile, MutationSweepNeverCrashes) {
+  NetConfig c = small_config();
+  c.blocks = 1;
+  c.channels = 2;
+  c.value_hidden = 2;
+  PolicyValueNet<float> net(c);
+  Rng rng(9);
+  net.init(rng);
+  Optimizer opt(OptimizerConfig{}, net);
+  const std::string good = serialize_net(net, "t", &opt);
+  int errors = 0, loads = 0;
+  for (std::size_t n = 0; n < good.size(); n += 1 + n / 64) {
+    EXPECT_THROW(parse_net(good.substr(0, n), "cut"), NnError) << n;
+  }
+  for (std::size_t pos = 0; pos + 4 < good.size(); pos += 3) {
+    for (const unsigned char bits : {0x01, 0x80, 0xFF}) {
+      std::string bad = good;
+      bad[pos] = static_cast<char>(bad[pos] ^ bits);
+      EXPECT_THROW(parse_net(bad, "flip"), NnError) << pos;
+      try {
+        parse_net(reseal(bad), "resealed");
+        ++loads;
+      } catch (const NnError&) {
+        ++errors;
+      }
+    }
+  }
+  EXPECT_GT(errors, 100);  // header, names, shapes and sizes are all checked
+  EXPECT_GT(loads, 100);   // a flipped finite weight is still a valid file
+}
+
+}  // namespace
+}  // namespace arbor::nn

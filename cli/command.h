@@ -22,5 +22,9 @@ Command add_duel_command(CLI::App& parent);
 Command add_gtp_command(CLI::App& parent);
 Command add_match_command(CLI::App& parent);
 Command add_nn_command(CLI::App& parent);
+Command add_selfplay_command(CLI::App& parent);
+Command add_train_command(CLI::App& parent);
+Command add_gate_command(CLI::App& parent);
+Command add_loop_command(CLI::App& parent);
 
 }  // namespace arbor::cli

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   commands.push_back(arbor::cli::add_gtp_command(app));
   commands.push_back(arbor::cli::add_match_command(app));
   commands.push_back(arbor::cli::add_nn_command(app));
+  commands.push_back(arbor::cli::add_selfplay_command(app));
+  commands.push_back(arbor::cli::add_train_command(app));
+  commands.push_back(arbor::cli::add_gate_command(app));
+  commands.push_back(arbor::cli::add_loop_command(app));
 
   // CLI11 would report a misspelt command as "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

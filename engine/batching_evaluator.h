@@ -64,13 +64,14 @@ class BatchQueue {
   // One position: `input` holds input_size() floats, `logits` receives
   // num_actions() floats. Blocks until evaluated. Thread-safe.
   float evaluate(const float* input, float* logits) {
-    Request r{input, logits, 0.0f, {}};
-    {
-      std::lock_guard lock(mutex_);
-      queue_.push_back(&r);
-    }
+    Request r{input, logits, 0.0f, false};
+    std::unique_lock lock(mutex_);
+    queue_.push_back(&r);
     cv_.notify_one();
-    r.done.wait(false, std::memory_order_acquire);
+    // Woken with every finished batch; each caller checks its own flag, set
+    // under the lock, so no wake-up is lost and the batcher never touches a
+    // request after its caller has returned.
+    done_cv_.wait(lock, [&] { return r.done; });
     return r.value;
   }
 
@@ -87,7 +88,7 @@ class BatchQueue {
     const float* input;
     float* logits;
     float value;
-    std::atomic<bool> done;
+    bool done;  // guarded by mutex_
   };
 
   void run() {
@@ -112,19 +113,23 @@ class BatchQueue {
         std::copy_n(batch[i]->input, in, inputs_.data() + i * in);
       backend_.evaluate(inputs_.data(), static_cast<int>(batch.size()), logits_.data(),
                         values_.data());
-      for (std::size_t i = 0; i < batch.size(); ++i) {
-        std::copy_n(logits_.data() + i * na, na, batch[i]->logits);
-        batch[i]->value = values_[i];
-        batch[i]->done.store(true, std::memory_order_release);
-        batch[i]->done.notify_one();
+      {
+        std::lock_guard lock(mutex_);
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+          std::copy_n(logits_.data() + i * na, na, batch[i]->logits);
+          batch[i]->value = values_[i];
+          batch[i]->done = true;
+        }
       }
+      done_cv_.notify_all();
     }
   }
 
   Backend& backend_;
   BatchingConfig config_;
   mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  std::condition_variable cv_;       // the batcher waits for requests
+  std::condition_variable done_cv_;  // callers wait for their answers
   std::deque<Request*> queue_;
   std::vector<int> batch_sizes_;
   bool stop_ = false;

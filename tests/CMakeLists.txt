@@ -12,6 +12,7 @@ add_subdirectory(core)
 add_subdirectory(games)
 add_subdirectory(nn)
 add_subdirectory(engine)
+add_subdirectory(selfplay)
 add_subdirectory(gtp)
 add_subdirectory(cli)
 

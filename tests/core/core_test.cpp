@@ -6,6 +6,7 @@
 #include "core/check.h"
 #include "core/fixed_vector.h"
 #include "core/rng.h"
+#include "core/sha256.h"
 
 namespace arbor {
 namespace {
@@ -67,6 +68,22 @@ TEST(FixedVector, PushPopAndIterate) {
   EXPECT_EQ(sum, 3);
   EXPECT_EQ(v.size(), 2u);
   EXPECT_EQ(v.back(), 2);
+}
+
+}  // namespace
+}  // namespace arbor
+
+namespace arbor {
+namespace {
+
+// FIPS 180-4 examples, and the one- and two-block padding boundaries.
+TEST(Sha256, KnownDigests) {
+  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 }  // namespace

@@ -1,0 +1,334 @@
+// The AlphaGo Zero cycle as subcommands over one store:
+//   arbor selfplay --db run.sqlite --game G --games N --threads T --visits V
+//   arbor train    --db run.sqlite --steps S --batch B --window W
+//   arbor gate     --db run.sqlite --games N --visits V --threshold 0.55
+//   arbor loop     --db run.sqlite --game G --iterations K
+// Each reads what it needs from the store, so any of them can be stopped
+// and started again: the run carries on from what was committed.
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli/command.h"
+#include "cli/options.h"
+#include "core/sha256.h"
+#include "engine/batching_evaluator.h"
+#include "games/go/state.h"
+#include "games/tictactoe.h"
+#include "nn/inference.h"
+#include "nn/weight_file.h"
+#include "selfplay/arena.h"
+#include "selfplay/selfplay.h"
+#include "selfplay/trainer.h"
+
+namespace arbor::cli {
+namespace {
+
+struct ZeroConfig {
+  std::string db;
+  std::string game = "tictactoe";
+  int size = 9;
+  std::string preset = "tiny";
+  std::int64_t seed = 1;
+  // self-play
+  int games = 20;
+  int threads = 2;
+  int visits = 100;
+  int temperature_moves = 8;
+  double fast_share = 0.0;
+  // training
+  int steps = 100;
+  int batch = 128;
+  std::int64_t window = 50000;
+  std::string optimizer = "sgd";
+  double lr = 0.02;
+  double l2 = 1e-4;
+  // gating
+  int gate_games = 20;
+  int gate_visits = 50;
+  double threshold = 0.55;
+  // loop
+  int iterations = 3;
+};
+
+void add_common(Options& o, ZeroConfig& c) {
+  o.add("db", &c.db, "The run's SQLite store (created if missing)");
+  o.add("game", &c.game, "Game of the run (recorded on first use)", {"tictactoe", "go"});
+  o.add("size", &c.size, "Board size (go)", 5, 19);
+  o.add("seed", &c.seed, "Seed (workers use seed, seed + 1, ...)", 0,
+        std::numeric_limits<std::int64_t>::max());
+}
+void add_selfplay(Options& o, ZeroConfig& c) {
+  o.add("preset", &c.preset, "Net preset of generation 0", {"tiny", "small", "medium"});
+  o.add("games", &c.games, "Self-play games", 1, 10'000'000);
+  o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
+  o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
+  o.add("temperature-moves", &c.temperature_moves, "Plies sampled at temperature 1", 0, 1000);
+  o.add("fast-share", &c.fast_share, "Share of moves searched fast and not stored (playout cap)",
+        0.0, 1.0);
+}
+void add_train(Options& o, ZeroConfig& c) {
+  o.add("steps", &c.steps, "Training steps", 1, 100'000'000);
+  o.add("batch", &c.batch, "Batch size", 1, 65536);
+  o.add("window", &c.window, "Newest samples drawn from", 1,
+        std::numeric_limits<std::int64_t>::max());
+  o.add("optimizer", &c.optimizer, "Optimizer", {"sgd", "adam"});
+  o.add("lr", &c.lr, "Learning rate", 1e-8, 10.0);
+  o.add("l2", &c.l2, "L2 coefficient c", 0.0, 1.0);
+}
+void add_gate(Options& o, ZeroConfig& c) {
+  o.add("gate-games", &c.gate_games, "Gating games (colours alternate)", 2, 100000);
+  o.add("gate-visits", &c.gate_visits, "Visits per move in gating", 1, 1'000'000);
+  o.add("threshold", &c.threshold, "Score the candidate needs to be promoted", 0.0, 1.0);
+}
+
+std::string rules_of(const ZeroConfig& c) {
+  return c.game == "go" ? "size=" + std::to_string(c.size) : "";
+}
+
+template <Game S>
+std::string tag_of(const S& s) {
+  const PlaneShape p = s.plane_shape();
+  std::ostringstream os;
+  os << S::kName << " " << p.planes << "x" << p.height << "x" << p.width << " " << s.num_actions();
+  return os.str();
+}
+
+std::string models_dir(const std::string& db) {
+  std::filesystem::path p(db);
+  return (p.parent_path() / (p.stem().string() + "-models")).string();
+}
+
+std::string file_digest(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return sha256_hex(ss.str());
+}
+
+// The run's store, checked against (or recording) the game and rules.
+std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
+  if (c.db.empty()) throw ConfigError("db: a store file is required");
+  auto store = selfplay::open_store(c.db);
+  const auto run = store->run();
+  if (!run) {
+    store->set_run({c.game, rules_of(c), ""});
+  } else if (run->game != c.game || run->rules != rules_of(c)) {
+    throw ConfigError("db: " + c.db + " is a run of '" + run->game + " " + run->rules + "', not '" +
+                      c.game + " " + rules_of(c) + "'");
+  }
+  return store;
+}
+
+struct LoadedModel {
+  selfplay::ModelRow row;
+  nn::LoadedNet net;
+};
+
+// Loads a model row's file, refusing one that changed since it was
+// recorded, is damaged, or is for another game.
+template <Game S>
+LoadedModel load_model(const selfplay::ModelRow& row, const S& start) {
+  if (file_digest(row.path) != row.sha256)
+    throw nn::NnError(row.path + ": the file differs from the one recorded for generation " +
+                      std::to_string(row.generation) + " (sha256 mismatch)");
+  nn::LoadedNet net = nn::load_net(row.path);
+  const PlaneShape p = start.plane_shape();
+  nn::check_compatible(net, row.path, p.planes, p.height, p.width, start.num_actions(),
+                       tag_of(start));
+  return {row, std::move(net)};
+}
+
+template <Game S>
+std::int64_t write_model(selfplay::Store& store, const nn::PolicyValueNet<float>& net,
+                         const nn::Optimizer* opt, int generation, const std::string& db,
+                         const S& start, bool promoted, const std::string& metrics) {
+  const std::string dir = models_dir(db);
+  std::filesystem::create_directories(dir);
+  char name[32];
+  std::snprintf(name, sizeof name, "gen-%04d.arbnn", generation);
+  const std::string path = (std::filesystem::path(dir) / name).string();
+  nn::save_net(path, net, tag_of(start), opt);
+  return store.add_model({0, generation, path, file_digest(path), metrics, promoted});
+}
+
+// The best model, making generation 0 (fresh weights) on a new run.
+template <Game S>
+LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& start) {
+  if (auto best = store.best_model()) return load_model(*best, start);
+  nn::NetConfig nc;
+  const PlaneShape p = start.plane_shape();
+  nc.input_planes = p.planes;
+  nc.height = p.height;
+  nc.width = p.width;
+  nc.num_actions = start.num_actions();
+  nc = nn::with_preset(nc, c.preset);
+  Rng rng(static_cast<std::uint64_t>(c.seed));
+  nn::PolicyValueNet<float> net(nc);
+  net.init(rng);
+  write_model(store, net, nullptr, 0, c.db, start, true, "initial");
+  return load_model(*store.best_model(), start);
+}
+
+template <Game S>
+using NetEval = BatchingEvaluator<S, nn::InferenceNet>;
+
+template <Game S>
+int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
+  LoadedModel model = best_or_new(store, c, start);
+  nn::InferenceNet inf(*model.net.net, std::max(1, c.threads));
+  auto queue = std::make_shared<BatchQueue<nn::InferenceNet>>(
+      inf, BatchingConfig{std::max(1, c.threads), std::chrono::microseconds(50), true});
+  auto cache = std::make_shared<EvalCache>(1 << 16);
+  selfplay::SelfplayConfig sc;
+  sc.visits = c.visits;
+  sc.temperature_moves = c.temperature_moves;
+  sc.fast_share = c.fast_share;
+  // Seeds continue from the games already stored, so a restarted worker
+  // plays new games rather than repeating old ones.
+  const auto seed = static_cast<std::uint64_t>(c.seed) * 1'000'003 +
+                    static_cast<std::uint64_t>(store.game_count());
+  const selfplay::WorkerReport r = selfplay::run_selfplay(
+      start, sc, [&] { return NetEval<S>(queue, true, cache); }, store, model.row.id, c.games,
+      c.threads, seed, "selfplay",
+      [tty = isatty(STDERR_FILENO) != 0](const selfplay::WorkerReport& p) {
+        // A live line on a terminal; nothing in a log file.
+        if (tty)
+          std::fprintf(stderr, "\rselfplay: %d games, %ld samples, %.1f games/min ", p.games,
+                       p.samples, 60.0 * p.games / std::max(1e-9, p.seconds));
+      });
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  std::printf(
+      "selfplay: generation %d, %d games, %ld samples in %.1f s (%.1f games/min); resigned %d, "
+      "no-resign games %d with %d false resigns; %.2f%% of the time in the store\n",
+      model.row.generation, r.games, r.samples, r.seconds, 60.0 * r.games / r.seconds, r.resigned,
+      r.no_resign, r.false_resigns, 100.0 * r.store_seconds / (r.seconds * c.threads));
+  return 0;
+}
+
+template <Game S>
+int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
+  best_or_new(store, c, start);
+  const auto latest_row = store.latest_model();
+  LoadedModel latest = load_model(*latest_row, start);
+  nn::OptimizerConfig oc;
+  oc.kind = nn::optimizer_kind(c.optimizer);
+  oc.lr.base = c.lr;
+  nn::Optimizer opt = latest.net.optimizer && latest.net.optimizer->config.kind == oc.kind
+                          ? latest.net.restore_optimizer(oc)
+                          : nn::Optimizer(oc, *latest.net.net);
+  selfplay::TrainConfig tc;
+  tc.steps = c.steps;
+  tc.batch = c.batch;
+  tc.window = c.window;
+  tc.l2 = c.l2;
+  Rng rng(static_cast<std::uint64_t>(c.seed) * 7919 + static_cast<std::uint64_t>(opt.steps()));
+  const selfplay::TrainReport r =
+      selfplay::train(start, store, *latest.net.net, opt, tc, rng, latest.row.id);
+  store.add_training_log(r.logs);
+  std::ostringstream metrics;
+  metrics << "policy=" << r.last.policy << " value=" << r.last.value << " l2=" << r.last.l2;
+  write_model(store, *latest.net.net, &opt, latest.row.generation + 1, c.db, start, false,
+              metrics.str());
+  std::printf("train: generation %d -> %d, %d steps, last loss policy %.4f value %.4f l2 %.4f\n",
+              latest.row.generation, latest.row.generation + 1, c.steps, r.last.policy,
+              r.last.value, r.last.l2);
+  return 0;
+}
+
+template <Game S>
+int gate_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
+  LoadedModel best = best_or_new(store, c, start);
+  const auto latest_row = store.latest_model();
+  if (latest_row->id == best.row.id) {
+    std::printf("gate: the newest generation (%d) is already the best\n", best.row.generation);
+    return 0;
+  }
+  LoadedModel cand = load_model(*latest_row, start);
+  nn::InferenceNet inf_c(*cand.net.net, 1), inf_b(*best.net.net, 1);
+  auto qc = std::make_shared<BatchQueue<nn::InferenceNet>>(
+      inf_c, BatchingConfig{1, std::chrono::microseconds(0), false});
+  auto qb = std::make_shared<BatchQueue<nn::InferenceNet>>(
+      inf_b, BatchingConfig{1, std::chrono::microseconds(0), false});
+  selfplay::GateResult g{cand.row.id, best.row.id, 0, 0, 0, false};
+  for (int k = 0; k < c.gate_games; ++k) {
+    const float r = selfplay::arena_game(
+        start, NetEval<S>(qc, true), NetEval<S>(qb, true), c.gate_visits, 2, k % 2 == 0,
+        static_cast<std::uint64_t>(c.seed) * 31 + static_cast<std::uint64_t>(k));
+    (r > 0 ? g.wins : r < 0 ? g.losses : g.draws)++;
+  }
+  const double score = (g.wins + 0.5 * g.draws) / c.gate_games;
+  g.promoted = score >= c.threshold;
+  store.add_gate_result(g);
+  std::printf("gate: generation %d vs %d: +%d -%d =%d, score %.3f: %s\n", cand.row.generation,
+              best.row.generation, g.wins, g.losses, g.draws, score,
+              g.promoted ? "promoted" : "kept the best");
+  return 0;
+}
+
+template <class F>
+int with_game(const ZeroConfig& c, F&& f) {
+  if (c.game == "go") return f(go::State(c.size));
+  return f(tictactoe::State{});
+}
+
+Command make(CLI::App& parent, const char* name, const char* help, int phases) {
+  CLI::App* app = parent.add_subcommand(name, help);
+  auto cfg = std::make_shared<ZeroConfig>();
+  auto opts = std::make_shared<Options>(*app);
+  add_common(*opts, *cfg);
+  if (phases & 1) add_selfplay(*opts, *cfg);
+  if (phases & 2) add_train(*opts, *cfg);
+  if (phases & 4) add_gate(*opts, *cfg);
+  if (phases == 7)
+    opts->add("iterations", &cfg->iterations, "Cycles of selfplay, train, gate", 1, 1'000'000);
+  return {app, [=] {
+            opts->resolve();
+            if (opts->print_config_requested())
+              return std::fputs(opts->to_toml().c_str(), stdout), 0;
+            try {
+              auto store = open_run(*cfg);
+              return with_game(*cfg, [&](const auto& start) {
+                if (phases == 1) return selfplay_phase(*store, *cfg, start);
+                if (phases == 2) return train_phase(*store, *cfg, start);
+                if (phases == 4) return gate_phase(*store, *cfg, start);
+                for (int i = 0; i < cfg->iterations; ++i) {
+                  std::printf("== iteration %d of %d\n", i + 1, cfg->iterations);
+                  selfplay_phase(*store, *cfg, start);
+                  train_phase(*store, *cfg, start);
+                  gate_phase(*store, *cfg, start);
+                  std::fflush(stdout);
+                }
+                return 0;
+              });
+            } catch (const selfplay::StoreError& e) {
+              std::fprintf(stderr, "arbor %s: error: %s\n", app->get_name().c_str(), e.what());
+              return 1;
+            } catch (const nn::NnError& e) {
+              std::fprintf(stderr, "arbor %s: error: %s\n", app->get_name().c_str(), e.what());
+              return 1;
+            }
+          }};
+}
+
+}  // namespace
+
+Command add_selfplay_command(CLI::App& parent) {
+  return make(parent, "selfplay", "Self-play games of the best net, stored as training samples", 1);
+}
+Command add_train_command(CLI::App& parent) {
+  return make(parent, "train",
+              "Train the newest net on the store's samples; writes the next generation", 2);
+}
+Command add_gate_command(CLI::App& parent) {
+  return make(parent, "gate", "The newest net against the best; promotes it on a winning score", 4);
+}
+Command add_loop_command(CLI::App& parent) {
+  return make(parent, "loop",
+              "The AlphaGo Zero cycle: selfplay, train, gate, resumable from the store", 7);
+}
+
+}  // namespace arbor::cli

@@ -1,0 +1,177 @@
+// Self-play: games of the current net against itself by PUCT, recorded as
+// (position, visit-count policy, outcome) samples. Templated on the game;
+// cli/ picks the instantiation.
+//
+// Several games run at once, one search thread each, all sharing one
+// batched evaluator, so the net sees batches of leaves from many games.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "engine/mcts.h"
+#include "selfplay/store.h"
+
+namespace arbor::selfplay {
+
+struct SelfplayConfig {
+  int visits = 200;
+  float c_puct = 1.5f;
+  float dirichlet_epsilon = 0.25f;
+  float dirichlet_alpha = 0.0f;  // 0: 10 / legal moves
+  int temperature_moves = 8;     // tau = 1 for these plies, then the most visited move
+  // Resign when the root value for the mover stays below this; a share of
+  // games never resigns, to measure how often resigning would have been wrong.
+  float resign_value = -0.95f;
+  double no_resign_share = 0.1;
+  // Playout-cap randomisation: this share of moves is searched with
+  // fast_visits and not stored as a policy target.
+  double fast_share = 0.0;
+  int fast_visits = 32;
+  int max_plies = 1000;
+};
+
+struct PlayedGame {
+  GameRecord record;
+  bool resigned = false;
+  bool would_have_resigned_wrongly = false;  // a no-resign game the resigner then won
+  bool no_resign = false;
+};
+
+// One game from `start`. `Eval` is copied into the search.
+template <Game S, class Eval>
+PlayedGame play_game(const S& start, const SelfplayConfig& cfg, const Eval& eval,
+                     std::uint64_t seed) {
+  Rng rng(seed);
+  SearchConfig sc;
+  sc.rule = SelectionRule::kPuct;
+  sc.c_puct = cfg.c_puct;
+  sc.dirichlet_epsilon = cfg.dirichlet_epsilon;
+  sc.dirichlet_alpha = cfg.dirichlet_alpha;
+  sc.threads = 1;
+  sc.seed = rng.next();
+  sc.max_memory = std::size_t{256} << 20;
+  Mcts<S, Eval> mcts(sc, eval);
+  PlayedGame out;
+  out.record.seed = seed;
+  out.no_resign = rng.uniform_double() < cfg.no_resign_share;
+  S state = start;
+  mcts.set_root(state);
+  const auto t0 = std::chrono::steady_clock::now();
+  int resign_candidate = -1;  // the player who would have resigned in a no-resign game
+  int resigner = -1;
+  std::vector<int> sample_movers;
+  while (!state.is_terminal() && static_cast<int>(out.record.moves.size()) < cfg.max_plies) {
+    const bool fast = cfg.fast_share > 0 && rng.uniform_double() < cfg.fast_share;
+    const SearchSummary s = mcts.search(fast ? cfg.fast_visits : cfg.visits);
+    if (s.root_q < cfg.resign_value && s.root_proven <= 0) {
+      if (!out.no_resign) {
+        resigner = state.to_move();
+        break;
+      }
+      if (resign_candidate < 0) resign_candidate = state.to_move();
+    }
+    const int ply = static_cast<int>(out.record.moves.size());
+    if (!fast) {
+      SampleRecord sample;
+      sample.ply = ply;
+      sample.to_move = state.to_move();
+      sample.root_value = s.root_q;
+      // A proven win stops the search early, with too few visits to say
+      // which moves win: the target is then the proven winning moves.
+      int proven_wins = 0;
+      for (const ChildInfo& c : s.children) proven_wins += c.proven > 0;
+      if (proven_wins > 0) {
+        for (const ChildInfo& c : s.children)
+          if (c.proven > 0)
+            sample.policy.emplace_back(static_cast<int>(c.action),
+                                       1.0f / static_cast<float>(proven_wins));
+      } else {
+        const std::vector<float> pi = mcts.visit_policy();
+        for (std::size_t a = 0; a < pi.size(); ++a)
+          if (pi[a] > 0) sample.policy.emplace_back(static_cast<int>(a), pi[a]);
+      }
+      out.record.samples.push_back(std::move(sample));
+    }
+    const float tau = ply < cfg.temperature_moves ? 1.0f : 0.0f;
+    const Action a = mcts.choose_action(tau, rng);
+    state.apply(a);
+    out.record.moves.push_back(a);
+    mcts.advance(a);
+  }
+  Returns r{};
+  if (resigner >= 0) {
+    r[resigner] = -1;
+    r[1 - resigner] = 1;
+    out.resigned = true;
+  } else if (state.is_terminal()) {
+    r = state.returns();
+  }  // else the ply cap: a draw
+  out.record.result = r[0];
+  out.would_have_resigned_wrongly = resign_candidate >= 0 && r[resign_candidate] > 0;
+  for (SampleRecord& s : out.record.samples) s.z = r[s.to_move];
+  out.record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+struct WorkerReport {
+  int games = 0, resigned = 0, no_resign = 0, false_resigns = 0;
+  long samples = 0;
+  double seconds = 0, store_seconds = 0;
+};
+
+// `games` games, `parallel` at a time, each stored as it ends (one
+// transaction per game). make_eval() gives each game its evaluator (a
+// handle on the shared batch queue). Seeds are seed, seed + 1, ...
+template <Game S, class MakeEval>
+WorkerReport run_selfplay(const S& start, const SelfplayConfig& cfg, MakeEval&& make_eval,
+                          Store& store, std::int64_t model, int games, int parallel,
+                          std::uint64_t seed, const std::string& worker,
+                          const std::function<void(const WorkerReport&)>& progress = {}) {
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  WorkerReport report;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::exception_ptr failure;
+  auto work = [&] {
+    try {
+      auto eval = make_eval();
+      for (int g = next++; g < games; g = next++) {
+        PlayedGame played = play_game(start, cfg, eval, seed + static_cast<std::uint64_t>(g));
+        played.record.model = model;
+        played.record.worker = worker;
+        const auto s0 = std::chrono::steady_clock::now();
+        store.add_game(played.record);
+        const double stored =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+        std::lock_guard lock(mutex);
+        ++report.games;
+        report.samples += static_cast<long>(played.record.samples.size());
+        report.resigned += played.resigned;
+        report.no_resign += played.no_resign;
+        report.false_resigns += played.would_have_resigned_wrongly;
+        report.store_seconds += stored;
+        report.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (progress) progress(report);
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      next = games;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < parallel; ++t) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace arbor::selfplay

@@ -1,0 +1,327 @@
+#include <bit>
+#include <ctime>
+#include <mutex>
+#include <sstream>
+
+#include "selfplay/store.h"
+
+namespace arbor::selfplay {
+namespace {
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string join_moves(const std::vector<int>& moves) {
+  std::string s;
+  for (std::size_t i = 0; i < moves.size(); ++i) s += (i ? " " : "") + std::to_string(moves[i]);
+  return s;
+}
+
+std::vector<int> split_moves(const std::string& s, const std::string& where) {
+  std::vector<int> out;
+  std::istringstream in(s);
+  std::string tok;
+  while (in >> tok) {
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stoi(tok, &used));
+      if (used != tok.size()) throw std::invalid_argument(tok);
+    } catch (const std::exception&) {
+      throw StoreError(where + ": damaged move list ('" + tok + "')");
+    }
+  }
+  return out;
+}
+
+// Each schema version's statements; migrations run them in order.
+const char* const kSchema[] = {
+    // version 1
+    R"(CREATE TABLE runs (id INTEGER PRIMARY KEY, game TEXT NOT NULL, rules TEXT NOT NULL,
+                          config TEXT NOT NULL, created TEXT NOT NULL);
+       CREATE TABLE models (id INTEGER PRIMARY KEY, generation INTEGER NOT NULL UNIQUE,
+                            path TEXT NOT NULL, sha256 TEXT NOT NULL, created TEXT NOT NULL,
+                            metrics TEXT NOT NULL DEFAULT '', promoted INTEGER NOT NULL DEFAULT 0);
+       CREATE TABLE games (id INTEGER PRIMARY KEY, model INTEGER NOT NULL, seed INTEGER NOT NULL,
+                           worker TEXT NOT NULL, result REAL NOT NULL, length INTEGER NOT NULL,
+                           moves TEXT NOT NULL, seconds REAL NOT NULL, samples INTEGER NOT NULL,
+                           created TEXT NOT NULL);
+       CREATE TABLE samples (id INTEGER PRIMARY KEY, game INTEGER NOT NULL REFERENCES games(id),
+                             ply INTEGER NOT NULL, policy BLOB NOT NULL, z REAL NOT NULL,
+                             to_move INTEGER NOT NULL, root_value REAL NOT NULL);
+       CREATE TABLE training (id INTEGER PRIMARY KEY, model INTEGER NOT NULL, step INTEGER NOT NULL,
+                              policy_loss REAL NOT NULL, value_loss REAL NOT NULL, l2 REAL NOT NULL,
+                              lr REAL NOT NULL, created TEXT NOT NULL);
+       CREATE TABLE gates (id INTEGER PRIMARY KEY, candidate INTEGER NOT NULL, best INTEGER NOT NULL,
+                           wins INTEGER NOT NULL, losses INTEGER NOT NULL, draws INTEGER NOT NULL,
+                           promoted INTEGER NOT NULL, created TEXT NOT NULL);)",
+};
+
+class SqliteStore final : public Store {
+ public:
+  SqliteStore(const std::string& path, bool create) : db_(path, create) { migrate(); }
+
+  std::optional<RunInfo> run() override {
+    std::lock_guard lock(mutex_);
+    Statement st(db_.handle(), "SELECT game, rules, config FROM runs ORDER BY id LIMIT 1");
+    if (!st.step()) return std::nullopt;
+    return RunInfo{st.text(0), st.text(1), st.text(2)};
+  }
+
+  void set_run(const RunInfo& r) override {
+    std::lock_guard lock(mutex_);
+    db_.write([&] {
+      Statement st(db_.handle(),
+                   "INSERT INTO runs (game, rules, config, created) VALUES (?, ?, ?, ?)");
+      st.bind(1, r.game).bind(2, r.rules).bind(3, r.config).bind(4, now_utc()).step();
+    });
+  }
+
+  std::int64_t add_game(const GameRecord& g) override {
+    std::lock_guard lock(mutex_);
+    std::int64_t id = 0;
+    db_.write([&] {
+      Statement game(db_.handle(),
+                     "INSERT INTO games (model, seed, worker, result, length, moves, seconds, "
+                     "samples, created) "
+                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      game.bind(1, g.model)
+          .bind(2, static_cast<std::int64_t>(g.seed))
+          .bind(3, g.worker)
+          .bind(4, static_cast<double>(g.result))
+          .bind(5, static_cast<std::int64_t>(g.moves.size()))
+          .bind(6, join_moves(g.moves))
+          .bind(7, g.seconds)
+          .bind(8, static_cast<std::int64_t>(g.samples.size()))
+          .bind(9, now_utc())
+          .step();
+      id = sqlite3_last_insert_rowid(db_.handle());
+      Statement sample(db_.handle(),
+                       "INSERT INTO samples (game, ply, policy, z, to_move, root_value) VALUES (?, "
+                       "?, ?, ?, ?, ?)");
+      for (const SampleRecord& s : g.samples) {
+        sample.reset();
+        sample.bind(1, id)
+            .bind(2, static_cast<std::int64_t>(s.ply))
+            .bind_blob(3, encode_policy(s.policy))
+            .bind(4, static_cast<double>(s.z))
+            .bind(5, static_cast<std::int64_t>(s.to_move))
+            .bind(6, static_cast<double>(s.root_value))
+            .step();
+      }
+    });
+    return id;
+  }
+
+  std::int64_t game_count() override {
+    std::lock_guard lock(mutex_);
+    return scalar("SELECT count(*) FROM games");
+  }
+  std::int64_t sample_count() override {
+    std::lock_guard lock(mutex_);
+    return scalar("SELECT count(*) FROM samples");
+  }
+
+  std::vector<StoredSample> sample_window(std::int64_t window, int n, Rng& rng) override {
+    std::lock_guard lock(mutex_);
+    std::vector<StoredSample> out;
+    // One read transaction: a consistent snapshot while writers go on.
+    db_.exec("BEGIN");
+    try {
+      const std::int64_t top = scalar("SELECT coalesce(max(id), 0) FROM samples");
+      const std::int64_t count = scalar("SELECT count(*) FROM samples");
+      if (count == 0) {
+        db_.exec("COMMIT");
+        return out;
+      }
+      const std::int64_t low = scalar_bound("SELECT coalesce(min(id), 0) FROM samples WHERE id > ?",
+                                            std::max<std::int64_t>(0, top - window));
+      Statement st(
+          db_.handle(),
+          "SELECT s.id, s.ply, s.policy, s.z, g.moves FROM samples s JOIN games g ON g.id = s.game "
+          "WHERE s.id >= ? ORDER BY s.id LIMIT 1");
+      for (int i = 0; i < n; ++i) {
+        // Ids are dense within a run, so a uniform id is a uniform sample;
+        // a gap (none today) would give its successor.
+        const auto span = static_cast<std::uint64_t>(top - low + 1);
+        const std::int64_t pick = low + static_cast<std::int64_t>(rng.next() % span);
+        st.reset();
+        st.bind(1, pick);
+        if (!st.step()) continue;
+        StoredSample s;
+        s.id = st.integer(0);
+        const auto ply = static_cast<std::size_t>(st.integer(1));
+        s.policy = decode_policy(st.blob(2));
+        s.z = static_cast<float>(st.real(3));
+        std::vector<int> moves = split_moves(st.text(4), db_.path());
+        if (ply > moves.size())
+          throw StoreError(db_.path() + ": sample " + std::to_string(s.id) +
+                           " lies beyond its game");
+        moves.resize(ply);
+        s.moves = std::move(moves);
+        out.push_back(std::move(s));
+      }
+      db_.exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+    return out;
+  }
+
+  std::int64_t add_model(const ModelRow& m) override {
+    std::lock_guard lock(mutex_);
+    std::int64_t id = 0;
+    db_.write([&] {
+      Statement st(db_.handle(),
+                   "INSERT INTO models (generation, path, sha256, created, metrics, promoted) "
+                   "VALUES (?, ?, ?, ?, ?, ?)");
+      st.bind(1, static_cast<std::int64_t>(m.generation))
+          .bind(2, m.path)
+          .bind(3, m.sha256)
+          .bind(4, now_utc())
+          .bind(5, m.metrics)
+          .bind(6, static_cast<std::int64_t>(m.promoted))
+          .step();
+      id = sqlite3_last_insert_rowid(db_.handle());
+    });
+    return id;
+  }
+
+  std::optional<ModelRow> latest_model() override {
+    std::lock_guard lock(mutex_);
+    return one_model("ORDER BY generation DESC LIMIT 1");
+  }
+  std::optional<ModelRow> best_model() override {
+    std::lock_guard lock(mutex_);
+    return one_model("WHERE promoted = 1 ORDER BY generation DESC LIMIT 1");
+  }
+  std::vector<ModelRow> models() override {
+    std::lock_guard lock(mutex_);
+    std::vector<ModelRow> out;
+    Statement st(
+        db_.handle(),
+        "SELECT id, generation, path, sha256, metrics, promoted FROM models ORDER BY generation");
+    while (st.step()) out.push_back(model_of(st));
+    return out;
+  }
+
+  void add_training_log(const std::vector<TrainingLog>& logs) override {
+    std::lock_guard lock(mutex_);
+    db_.write([&] {
+      Statement st(db_.handle(),
+                   "INSERT INTO training (model, step, policy_loss, value_loss, l2, lr, created) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?)");
+      const std::string when = now_utc();
+      for (const TrainingLog& l : logs) {
+        st.reset();
+        st.bind(1, l.model)
+            .bind(2, static_cast<std::int64_t>(l.step))
+            .bind(3, l.policy)
+            .bind(4, l.value);
+        st.bind(5, l.l2).bind(6, l.lr).bind(7, when).step();
+      }
+    });
+  }
+
+  void add_gate_result(const GateResult& g) override {
+    std::lock_guard lock(mutex_);
+    db_.write([&] {
+      Statement st(db_.handle(),
+                   "INSERT INTO gates (candidate, best, wins, losses, draws, promoted, created) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?)");
+      st.bind(1, g.candidate).bind(2, g.best).bind(3, static_cast<std::int64_t>(g.wins));
+      st.bind(4, static_cast<std::int64_t>(g.losses)).bind(5, static_cast<std::int64_t>(g.draws));
+      st.bind(6, static_cast<std::int64_t>(g.promoted)).bind(7, now_utc()).step();
+      if (g.promoted) {
+        Statement up(db_.handle(), "UPDATE models SET promoted = 1 WHERE id = ?");
+        up.bind(1, g.candidate).step();
+      }
+    });
+  }
+
+ private:
+  std::int64_t scalar(const char* sql) {
+    Statement st(db_.handle(), sql);
+    return st.step() ? st.integer(0) : 0;
+  }
+  std::int64_t scalar_bound(const char* sql, std::int64_t arg) {
+    Statement st(db_.handle(), sql);
+    st.bind(1, arg);
+    return st.step() ? st.integer(0) : 0;
+  }
+  static ModelRow model_of(const Statement& st) {
+    return ModelRow{st.integer(0), static_cast<int>(st.integer(1)),
+                    st.text(2),    st.text(3),
+                    st.text(4),    st.integer(5) != 0};
+  }
+  std::optional<ModelRow> one_model(const std::string& tail) {
+    Statement st(db_.handle(),
+                 "SELECT id, generation, path, sha256, metrics, promoted FROM models " + tail);
+    if (!st.step()) return std::nullopt;
+    return model_of(st);
+  }
+
+  void migrate() {
+    db_.write([&] {
+      db_.exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+      Statement get(db_.handle(), "SELECT value FROM meta WHERE key = 'schema_version'");
+      int version = get.step() ? std::stoi(get.text(0)) : 0;
+      if (version > kSchemaVersion)
+        throw StoreError(db_.path() + ": schema version " + std::to_string(version) +
+                         " is newer than this build knows (" + std::to_string(kSchemaVersion) +
+                         ")");
+      for (; version < kSchemaVersion; ++version) db_.exec(kSchema[version]);
+      Statement set(db_.handle(),
+                    "INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', ?)");
+      set.bind(1, std::to_string(kSchemaVersion)).step();
+    });
+  }
+
+  // One connection, so one transaction at a time: callers on several
+  // threads (self-play games ending together) take turns here.
+  std::mutex mutex_;
+  Database db_;
+};
+
+}  // namespace
+
+std::string encode_policy(const std::vector<std::pair<int, float>>& policy) {
+  std::string out;
+  out.reserve(policy.size() * 6);
+  for (const auto& [a, p] : policy) {
+    out.push_back(static_cast<char>(a & 0xFF));
+    out.push_back(static_cast<char>((a >> 8) & 0xFF));
+    const auto bits = std::bit_cast<std::uint32_t>(p);
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xFF));
+  }
+  return out;
+}
+
+std::vector<std::pair<int, float>> decode_policy(const std::string& blob) {
+  if (blob.size() % 6 != 0)
+    throw StoreError("damaged policy blob (" + std::to_string(blob.size()) + " bytes)");
+  std::vector<std::pair<int, float>> out;
+  for (std::size_t i = 0; i < blob.size(); i += 6) {
+    const auto b = [&](std::size_t k) {
+      return static_cast<std::uint32_t>(static_cast<unsigned char>(blob[i + k]));
+    };
+    const int a = static_cast<int>(b(0) | (b(1) << 8));
+    const std::uint32_t bits = b(2) | (b(3) << 8) | (b(4) << 16) | (b(5) << 24);
+    out.emplace_back(a, std::bit_cast<float>(bits));
+  }
+  return out;
+}
+
+std::unique_ptr<Store> open_store(const std::string& location, bool create) {
+  if (location.find("://") != std::string::npos)
+    throw StoreError(location + ": only SQLite files are supported as stores for now");
+  return std::make_unique<SqliteStore>(location, create);
+}
+
+}  // namespace arbor::selfplay

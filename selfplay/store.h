@@ -1,0 +1,109 @@
+// Where a training run lives: the run's game and rules, every self-play game
+// with its samples, the model generations, training logs and gate results.
+//
+// The interface is what workers and the trainer see; SQLite (one file per
+// run) is the backend today. A server database for a fleet of self-play
+// machines would be a second implementation of this interface, chosen by
+// open_store() from the location's scheme, with no change to its users.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/rng.h"
+#include "selfplay/sqlite.h"
+
+namespace arbor::selfplay {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct RunInfo {
+  std::string game;    // "tictactoe", "go", ...
+  std::string rules;   // e.g. "size=9 komi=7"
+  std::string config;  // the self-play configuration as TOML, for the record
+};
+
+struct SampleRecord {
+  int ply = 0;                                // the position after `ply` moves of the game
+  std::vector<std::pair<int, float>> policy;  // sparse visit-count distribution
+  float z = 0;                                // outcome for the player to move
+  int to_move = 0;
+  float root_value = 0;  // the search's value, the mover's view
+};
+
+struct GameRecord {
+  std::int64_t model = 0;  // 0: no net (uniform priors)
+  std::uint64_t seed = 0;
+  std::string worker;
+  float result = 0;  // for the first player: +1 win, 0 draw, -1 loss
+  std::vector<int> moves;
+  double seconds = 0;
+  std::vector<SampleRecord> samples;
+};
+
+// A sample read back for training: the game's moves up to the sample's ply
+// recreate the position.
+struct StoredSample {
+  std::int64_t id = 0;
+  std::vector<int> moves;
+  std::vector<std::pair<int, float>> policy;
+  float z = 0;
+};
+
+struct ModelRow {
+  std::int64_t id = 0;
+  int generation = 0;
+  std::string path, sha256, metrics;
+  bool promoted = false;
+};
+
+struct TrainingLog {
+  std::int64_t model = 0;  // the generation being trained towards (its parent's id until written)
+  long step = 0;
+  double policy = 0, value = 0, l2 = 0, lr = 0;
+};
+
+struct GateResult {
+  std::int64_t candidate = 0, best = 0;
+  int wins = 0, losses = 0, draws = 0;
+  bool promoted = false;
+};
+
+// Implementations are safe to call from several threads.
+class Store {
+ public:
+  virtual ~Store() = default;
+
+  // The run's identity: written once, then checked on every open.
+  virtual std::optional<RunInfo> run() = 0;
+  virtual void set_run(const RunInfo& run) = 0;
+
+  // The game row and all its samples in one transaction: a game is either
+  // stored whole or not at all. Returns the game's id.
+  virtual std::int64_t add_game(const GameRecord& game) = 0;
+  virtual std::int64_t game_count() = 0;
+  virtual std::int64_t sample_count() = 0;
+  // n samples drawn uniformly (with replacement) from the newest `window`.
+  virtual std::vector<StoredSample> sample_window(std::int64_t window, int n, Rng& rng) = 0;
+
+  virtual std::int64_t add_model(const ModelRow& model) = 0;
+  virtual std::optional<ModelRow> latest_model() = 0;
+  virtual std::optional<ModelRow> best_model() = 0;
+  virtual std::vector<ModelRow> models() = 0;
+  virtual void add_training_log(const std::vector<TrainingLog>& logs) = 0;
+  virtual void add_gate_result(const GateResult& gate) = 0;  // promotes the candidate if so
+};
+
+// "run.sqlite" (any path): the SQLite backend. Creates the file and schema
+// if `create`, migrates an older schema, refuses a newer one.
+std::unique_ptr<Store> open_store(const std::string& location, bool create = true);
+
+// Sparse policies as blobs: u16 action, f32 probability, little-endian.
+std::string encode_policy(const std::vector<std::pair<int, float>>& policy);
+std::vector<std::pair<int, float>> decode_policy(const std::string& blob);
+
+}  // namespace arbor::selfplay

@@ -1,0 +1,104 @@
+// The trainer's side of the loop: batches drawn from the store's newest
+// window, positions rebuilt by replaying each sample's moves, augmented by
+// a random board symmetry where the game has them, and SGD steps on the net.
+#pragma once
+
+#include <vector>
+
+#include "games/symmetry.h"
+#include "nn/training.h"
+#include "selfplay/store.h"
+
+namespace arbor::selfplay {
+
+struct TrainConfig {
+  int steps = 100;
+  int batch = 256;
+  std::int64_t window = 100000;
+  double l2 = 1e-4;
+  bool augment = true;
+  int log_every = 10;
+};
+
+// The position of a stored sample: `start` with the sample's moves played.
+// Throws StoreError if a move is illegal (a damaged or foreign store).
+template <Game S>
+S replay(const S& start, const std::vector<int>& moves) {
+  S s = start;
+  for (int m : moves) {
+    if (s.is_terminal() || !s.is_legal(static_cast<Action>(m)))
+      throw StoreError("a stored game does not replay in this game's rules (move " +
+                       std::to_string(m) + ")");
+    s.apply(static_cast<Action>(m));
+  }
+  return s;
+}
+
+template <Game S>
+void fill_batch(const S& start, const std::vector<StoredSample>& samples, bool augment, Rng& rng,
+                nn::TrainingBatch& batch, const nn::NetConfig& net) {
+  batch.resize(net, static_cast<int>(samples.size()), true);
+  std::vector<float> planes(static_cast<std::size_t>(net.input_size())), moved(planes.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const S s = replay(start, samples[i].moves);
+    const PlaneShape shape = s.plane_shape();
+    s.encode(planes);
+    int sym = 0;
+    if (augment && s.num_symmetries() == kDihedralCount && shape.height == shape.width)
+      sym = static_cast<int>(rng.uniform(kDihedralCount));
+    if (sym != 0) transform_planes(shape, sym, planes, moved);
+    const std::vector<float>& in = sym != 0 ? moved : planes;
+    std::copy(in.begin(), in.end(),
+              batch.inputs.begin() + static_cast<std::ptrdiff_t>(i * planes.size()));
+    const auto row = i * static_cast<std::size_t>(net.num_actions);
+    std::fill_n(batch.legal.begin() + static_cast<std::ptrdiff_t>(row), net.num_actions, 0);
+    ActionList legal;
+    s.legal_actions(legal);
+    for (Action a : legal)
+      batch.legal[row + static_cast<std::size_t>(s.symmetry_action(sym, a))] = 1;
+    float mass = 0;
+    for (const auto& [a, p] : samples[i].policy) mass += p;
+    for (const auto& [a, p] : samples[i].policy) {
+      const auto target =
+          row + static_cast<std::size_t>(s.symmetry_action(sym, static_cast<Action>(a)));
+      if (!batch.legal[target]) throw StoreError("a stored policy puts weight on an illegal move");
+      batch.policy[target] = p / mass;
+    }
+    batch.value[i] = samples[i].z;
+  }
+}
+
+struct TrainReport {
+  std::vector<TrainingLog> logs;  // every log_every steps: the mean over those steps
+  nn::LossTerms last;
+};
+
+// `config.steps` steps; throws StoreError if the store holds no samples.
+template <Game S>
+TrainReport train(const S& start, Store& store, nn::PolicyValueNet<float>& net,
+                  nn::Optimizer& optimizer, const TrainConfig& config, Rng& rng,
+                  std::int64_t model) {
+  TrainReport report;
+  nn::TrainingBatch batch;
+  nn::LossTerms sum;
+  int in_sum = 0;
+  for (int step = 0; step < config.steps; ++step) {
+    const std::vector<StoredSample> samples = store.sample_window(config.window, config.batch, rng);
+    if (samples.empty()) throw StoreError("the store holds no samples to train on");
+    fill_batch(start, samples, config.augment, rng, batch, net.config());
+    const nn::StepReport r = nn::train_step(net, optimizer, batch, config.l2);
+    report.last = r.loss;
+    sum.policy += r.loss.policy;
+    sum.value += r.loss.value;
+    sum.l2 += r.loss.l2;
+    if (++in_sum == config.log_every || step + 1 == config.steps) {
+      report.logs.push_back({model, optimizer.steps(), sum.policy / in_sum, sum.value / in_sum,
+                             sum.l2 / in_sum, r.learning_rate});
+      sum = {};
+      in_sum = 0;
+    }
+  }
+  return report;
+}
+
+}  // namespace arbor::selfplay

@@ -1,0 +1,142 @@
+// Proof that the loop learns, in CI minutes: a short `arbor loop` on
+// tic-tac-toe from a random net. Budget: 10 iterations of 200 self-play
+// games at 50 visits and 300 training steps (about 20 s in Release; the
+// sanitizer build runs a 2-iteration loop through the same code instead).
+// Then, with the promoted net: PUCT at 50 visits against uniform random
+// never loses in >= 95% of 200 games; and over every reachable position,
+// the raw policy's favourite move is an exact-solver winning move in >= 90%
+// of those with a win in one, and the one saving block in >= 90% of those
+// where only a block avoids losing at once (measured with seeds 3, 4, 5:
+// wins 97.0%, 93.6%, 95.8%; blocks 98.9%, 92.5%, 97.0%).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "engine/batching_evaluator.h"
+#include "engine/mcts.h"
+#include "games/tictactoe.h"
+#include "nn/inference.h"
+#include "nn/loss.h"
+#include "nn/weight_file.h"
+#include "selfplay/store.h"
+#include "tests/support/minimax.h"
+#include "tests/support/process.h"
+
+namespace arbor::selfplay {
+namespace {
+
+TEST(Loop, LearnsTicTacToe) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  // One game at a time: with one thread the run is reproducible.
+#ifdef NDEBUG
+  const std::string iterations = "10", games = "200", steps = "300";
+#else
+  const std::string iterations = "2", games = "20", steps = "20";
+#endif
+  // clang-format off
+  const std::vector<std::string> argv{
+      ARBOR_BINARY, "loop", "--db", db, "--game", "tictactoe", "--iterations", iterations,
+      "--games", games, "--visits", "50", "--steps", steps, "--batch", "64",
+      "--optimizer", "adam", "--lr", "0.003", "--seed", "3", "--threads", "1"};
+  // clang-format on
+  const auto r = testing::run_process(argv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+#ifndef NDEBUG
+  EXPECT_EQ(open_store(db, false)->models().size(), 3u) << r.out;
+  GTEST_SKIP() << "the learning figures are checked in the Release build";
+#endif
+  auto store = open_store(db, false);
+  const auto best = store->best_model();
+  ASSERT_TRUE(best.has_value());
+  EXPECT_GE(best->generation, 1) << r.out;
+  const nn::LoadedNet loaded = nn::load_net(best->path);
+  nn::InferenceNet net(*loaded.net, 1);
+
+  // Against a player choosing uniformly among the legal moves.
+  auto queue = std::make_shared<BatchQueue<nn::InferenceNet>>(
+      net, BatchingConfig{1, std::chrono::microseconds(0), false});
+  using Eval = BatchingEvaluator<tictactoe::State, nn::InferenceNet>;
+  SearchConfig sc;
+  sc.rule = SelectionRule::kPuct;
+  Mcts<tictactoe::State, Eval> mcts(sc, Eval(queue, false));
+  Rng rng(11);
+  int losses = 0, wins = 0;
+  for (int g = 0; g < 200; ++g) {
+    tictactoe::State s;
+    const int net_player = g % 2;
+    while (!s.is_terminal()) {
+      Action a;
+      if (s.to_move() == net_player) {
+        mcts.set_root(s);
+        a = mcts.search(50).best_action();
+      } else {
+        ActionList legal;
+        s.legal_actions(legal);
+        a = legal[rng.uniform(static_cast<std::uint32_t>(legal.size()))];
+      }
+      s.apply(a);
+    }
+    losses += s.returns()[net_player] < 0;
+    wins += s.returns()[net_player] > 0;
+  }
+  EXPECT_LE(losses, 10) << "wins " << wins;
+
+  // The raw policy on every position with a winning move, and every one
+  // where the only way not to lose at once is to block.
+  testing::Minimax<tictactoe::State> solver;
+  int win_right = 0, win_total = 0, block_right = 0, block_total = 0;
+  for (const tictactoe::State& s : testing::reachable_positions(tictactoe::State{})) {
+    ActionList legal;
+    s.legal_actions(legal);
+    std::vector<int> winning, safe;
+    for (Action a : legal) {
+      tictactoe::State t = s;
+      t.apply(a);
+      if (t.is_terminal() && t.returns()[s.to_move()] > 0) winning.push_back(a);
+    }
+    bool threatened = false;
+    if (winning.empty()) {
+      // Does the opponent win at once somewhere if we pass over it?
+      for (Action a : legal) {
+        bool loses = false;
+        tictactoe::State t = s;
+        t.apply(a);
+        ActionList replies;
+        if (!t.is_terminal()) t.legal_actions(replies);
+        for (Action b : replies) {
+          tictactoe::State u = t;
+          u.apply(b);
+          if (u.is_terminal() && u.returns()[s.to_move()] < 0) loses = true;
+        }
+        if (loses)
+          threatened = true;
+        else
+          safe.push_back(a);
+      }
+    }
+    const bool blocking = threatened && safe.size() == 1;
+    if (winning.empty() && !blocking) continue;
+    std::vector<float> planes(27), logits(9);
+    float v = 0;
+    s.encode(planes);
+    net.evaluate(planes.data(), 1, logits.data(), &v);
+    int top = legal[0];
+    for (Action a : legal)
+      if (logits[static_cast<std::size_t>(a)] > logits[static_cast<std::size_t>(top)]) top = a;
+    if (!winning.empty()) {
+      ++win_total;
+      win_right += std::find(winning.begin(), winning.end(), top) != winning.end();
+    } else {
+      ++block_total;
+      block_right += top == safe[0];
+    }
+  }
+  std::printf("vs random: %d wins, %d losses in 200; raw policy: wins %d/%d, blocks %d/%d\n", wins,
+              losses, win_right, win_total, block_right, block_total);
+  EXPECT_GE(win_right, win_total * 90 / 100);
+  EXPECT_GE(block_right, block_total * 90 / 100);
+}
+
+}  // namespace
+}  // namespace arbor::selfplay

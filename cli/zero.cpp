@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "cli/command.h"
@@ -155,10 +156,37 @@ std::int64_t write_model(selfplay::Store& store, const nn::PolicyValueNet<float>
   return store.add_model({0, generation, path, file_digest(path), metrics, promoted});
 }
 
-// The best model, making generation 0 (fresh weights) on a new run.
+// The newest model (promoted ones only if asked) whose file loads: a
+// truncated, corrupt, altered or foreign file is reported and passed over,
+// and the run goes on with the generation before it.
+template <Game S>
+std::optional<LoadedModel> newest_usable(selfplay::Store& store, const S& start,
+                                         bool promoted_only) {
+  auto rows = store.models();
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
+    if (promoted_only && !it->promoted) continue;
+    try {
+      return load_model(*it, start);
+    } catch (const nn::NnError& e) {
+      std::fprintf(stderr, "arbor: warning: generation %d is unusable: %s\n", it->generation,
+                   e.what());
+    }
+  }
+  return std::nullopt;
+}
+
+int next_generation(selfplay::Store& store) {
+  const auto rows = store.models();
+  return rows.empty() ? 0 : rows.back().generation + 1;
+}
+
+// The best usable model, making generation 0 (fresh weights) on a new run.
 template <Game S>
 LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& start) {
-  if (auto best = store.best_model()) return load_model(*best, start);
+  if (store.best_model()) {
+    if (auto best = newest_usable(store, start, true)) return std::move(*best);
+    throw nn::NnError("no promoted generation of this run has a usable weight file");
+  }
   nn::NetConfig nc;
   const PlaneShape p = start.plane_shape();
   nc.input_planes = p.planes;
@@ -212,8 +240,7 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
 template <Game S>
 int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   best_or_new(store, c, start);
-  const auto latest_row = store.latest_model();
-  LoadedModel latest = load_model(*latest_row, start);
+  LoadedModel latest = *newest_usable(store, start, false);  // best_or_new made one usable
   nn::OptimizerConfig oc;
   oc.kind = nn::optimizer_kind(c.optimizer);
   oc.lr.base = c.lr;
@@ -231,23 +258,22 @@ int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   store.add_training_log(r.logs);
   std::ostringstream metrics;
   metrics << "policy=" << r.last.policy << " value=" << r.last.value << " l2=" << r.last.l2;
-  write_model(store, *latest.net.net, &opt, latest.row.generation + 1, c.db, start, false,
-              metrics.str());
+  const int generation = next_generation(store);
+  write_model(store, *latest.net.net, &opt, generation, c.db, start, false, metrics.str());
   std::printf("train: generation %d -> %d, %d steps, last loss policy %.4f value %.4f l2 %.4f\n",
-              latest.row.generation, latest.row.generation + 1, c.steps, r.last.policy,
-              r.last.value, r.last.l2);
+              latest.row.generation, generation, c.steps, r.last.policy, r.last.value, r.last.l2);
   return 0;
 }
 
 template <Game S>
 int gate_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   LoadedModel best = best_or_new(store, c, start);
-  const auto latest_row = store.latest_model();
-  if (latest_row->id == best.row.id) {
-    std::printf("gate: the newest generation (%d) is already the best\n", best.row.generation);
+  LoadedModel cand = *newest_usable(store, start, false);
+  if (cand.row.id == best.row.id || cand.row.generation < best.row.generation) {
+    std::printf("gate: the newest usable generation (%d) is already the best\n",
+                best.row.generation);
     return 0;
   }
-  LoadedModel cand = load_model(*latest_row, start);
   nn::InferenceNet inf_c(*cand.net.net, 1), inf_b(*best.net.net, 1);
   auto qc = std::make_shared<BatchQueue<nn::InferenceNet>>(
       inf_c, BatchingConfig{1, std::chrono::microseconds(0), false});

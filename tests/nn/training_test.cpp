@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/rng.h"
 #include "games/tictactoe.h"
@@ -98,6 +99,10 @@ TEST(Training, LearnsTicTacToeMinimaxTargets) {
     right += std::find(d.optimal[i].begin(), d.optimal[i].end(), best) != d.optimal[i].end();
   }
   EXPECT_GE(right, 290);
+  std::printf(
+      "policy loss %.4f (floor %.4f, before %.4f), value loss %.4f (before %.4f), greedy optimal "
+      "%d/300\n",
+      after.policy, d.entropy, before.policy, after.value, before.value, right);
 }
 
 NetConfig go_like(int size, int planes) {

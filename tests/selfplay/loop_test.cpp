@@ -8,9 +8,14 @@
 // of those with a win in one, and the one saving block in >= 90% of those
 // where only a block avoids losing at once (measured with seeds 3, 4, 5:
 // wins 97.0%, 93.6%, 95.8%; blocks 98.9%, 92.5%, 97.0%).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "engine/batching_evaluator.h"
 #include "engine/mcts.h"
@@ -136,6 +141,78 @@ TEST(Loop, LearnsTicTacToe) {
               losses, win_right, win_total, block_right, block_total);
   EXPECT_GE(win_right, win_total * 90 / 100);
   EXPECT_GE(block_right, block_total * 90 / 100);
+}
+
+}  // namespace
+}  // namespace arbor::selfplay
+
+namespace arbor::selfplay {
+namespace {
+
+TEST(Loop, DamagedModelIsReportedAndTheRunGoesOnFromTheLastGoodOne) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  auto loop = [&] {
+    return testing::run_process({ARBOR_BINARY, "loop", "--db", db, "--iterations", "1", "--games",
+                                 "10", "--steps", "5", "--threshold", "0", "--threads", "1"});
+  };
+  ASSERT_EQ(loop().exit_code, 0);
+  auto models = open_store(db, false)->models();
+  ASSERT_EQ(models.size(), 2u);  // generation 0, and 1 promoted at threshold 0
+  std::filesystem::resize_file(models[1].path, 1000);
+  const auto r = loop();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("generation 1 is unusable"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("selfplay: generation 0"), std::string::npos) << r.out;
+  models = open_store(db, false)->models();
+  ASSERT_EQ(models.size(), 3u);
+  EXPECT_EQ(models[2].generation, 2);
+}
+
+// `arbor selfplay` killed at random moments: what it committed is whole,
+// and the next command carries on.
+TEST(Loop, KilledSelfplayLeavesWholeGamesAndTheRunResumes) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "2"}).exit_code,
+            0);
+  Rng rng(99);
+  // The sanitizer build starts slowly: longer lives, fewer of them.
+#ifdef NDEBUG
+  const int rounds = 12, min_us = 100000, spread_us = 400000;
+#else
+  const int rounds = 6, min_us = 1500000, spread_us = 2000000;
+#endif
+  for (int round = 0; round < rounds; ++round) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      dup2(null, 2);
+      execl(ARBOR_BINARY, ARBOR_BINARY, "selfplay", "--db", db.c_str(), "--games", "100000",
+            "--threads", "2", "--seed", std::to_string(round + 2).c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    usleep(static_cast<useconds_t>(min_us + static_cast<int>(rng.uniform(spread_us))));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << status;
+    Database d(db, false);
+    Statement check(d.handle(), "PRAGMA integrity_check");
+    ASSERT_TRUE(check.step());
+    ASSERT_EQ(check.text(0), "ok");
+    Statement bad(d.handle(),
+                  "SELECT count(*) FROM games g WHERE g.samples != (SELECT count(*) FROM samples s "
+                  "WHERE s.game = g.id)");
+    ASSERT_TRUE(bad.step());
+    ASSERT_EQ(bad.integer(0), 0) << "a game with missing or extra samples";
+  }
+  EXPECT_GT(open_store(db, false)->game_count(), 2 + rounds / 2);
+  const auto train = testing::run_process({ARBOR_BINARY, "train", "--db", db, "--steps", "3"});
+  EXPECT_EQ(train.exit_code, 0) << train.err;
 }
 
 }  // namespace

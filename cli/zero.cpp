@@ -207,9 +207,18 @@ using NetEval = BatchingEvaluator<S, nn::InferenceNet>;
 template <Game S>
 int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   LoadedModel model = best_or_new(store, c, start);
-  nn::InferenceNet inf(*model.net.net, std::max(1, c.threads));
-  auto queue = std::make_shared<BatchQueue<nn::InferenceNet>>(
-      inf, BatchingConfig{std::max(1, c.threads), std::chrono::microseconds(50), true});
+  // One single-threaded net per game thread: on this CPU two nets on two
+  // cores evaluate twice as fast as one net given batches of two (see the
+  // nn threads benchmark), and no game waits for another's leaf.
+  const int nets = std::max(1, c.threads);
+  std::vector<std::unique_ptr<nn::InferenceNet>> infs;
+  std::vector<std::shared_ptr<BatchQueue<nn::InferenceNet>>> queues;  // destroyed before infs
+  for (int i = 0; i < nets; ++i) {
+    infs.push_back(std::make_unique<nn::InferenceNet>(*model.net.net, 1));
+    queues.push_back(std::make_shared<BatchQueue<nn::InferenceNet>>(
+        *infs.back(), BatchingConfig{1, std::chrono::microseconds(0), true}));
+  }
+  std::atomic<int> next_queue{0};
   auto cache = std::make_shared<EvalCache>(1 << 16);
   selfplay::SelfplayConfig sc;
   sc.visits = c.visits;
@@ -220,8 +229,11 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
   const auto seed = static_cast<std::uint64_t>(c.seed) * 1'000'003 +
                     static_cast<std::uint64_t>(store.game_count());
   const selfplay::WorkerReport r = selfplay::run_selfplay(
-      start, sc, [&] { return NetEval<S>(queue, true, cache); }, store, model.row.id, c.games,
-      c.threads, seed, "selfplay",
+      start, sc,
+      [&] {
+        return NetEval<S>(queues[static_cast<std::size_t>(next_queue++ % nets)], true, cache);
+      },
+      store, model.row.id, c.games, c.threads, seed, "selfplay",
       [tty = isatty(STDERR_FILENO) != 0](const selfplay::WorkerReport& p) {
         // A live line on a terminal; nothing in a log file.
         if (tty)

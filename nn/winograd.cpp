@@ -137,9 +137,7 @@ Conv3x3<T>::Conv3x3(int cin, int cout, int height, int width, int tile)
   mats_ = winograd_matrices(tile > 0 ? tile : best_winograd_tile(height, width));
   tiles_y_ = (height + mats_.m - 1) / mats_.m;
   tiles_x_ = (width + mats_.m - 1) / mats_.m;
-  at_.assign(mats_.at.begin(), mats_.at.end());
   g_.assign(mats_.g.begin(), mats_.g.end());
-  bt_.assign(mats_.bt.begin(), mats_.bt.end());
   u_.assign(static_cast<std::size_t>(mats_.alpha * mats_.alpha * cin * cout), T(0));
 }
 

@@ -63,7 +63,7 @@ class Conv3x3 {
   // The transformed input and the GEMM products go to per-thread scratch
   // shared by every layer: sized by the first call, then never allocated.
   struct Scratch {
-    Buffer<T> v, m, tmp, out;
+    Buffer<T> v, m;
   };
   static Scratch& scratch();
   void input_transform(const T* x, int first, int count, int channels) const;  // to scratch().v
@@ -76,8 +76,8 @@ class Conv3x3 {
   int cin_ = 0, cout_ = 0, height_ = 0, width_ = 0;
   int tiles_y_ = 0, tiles_x_ = 0;
   WinogradMatrices mats_;
-  Buffer<T> at_, g_, bt_;  // mats_ in T
-  Buffer<T> u_;            // [alpha^2][cin][cout]
+  Buffer<T> g_;  // mats_.g in T (set_weights, backward_weights)
+  Buffer<T> u_;  // [alpha^2][cin][cout]
 };
 
 extern template class Conv3x3<float>;

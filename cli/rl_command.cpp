@@ -22,8 +22,21 @@ struct RlRunConfig {
   std::string name;
   std::int64_t seed = 1;
   int runs = 0;
+  int threads = 2;
   std::string out = "rl-results";
 };
+
+void write_csv(const std::string& path, const std::vector<std::string>& header,
+               const std::vector<std::vector<double>>& rows) {
+  std::ofstream csv(path);
+  for (std::size_t i = 0; i < header.size(); ++i) csv << (i ? "," : "") << header[i];
+  csv << "\n";
+  for (const auto& row : rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) csv << (i ? "," : "") << row[i];
+    csv << "\n";
+  }
+  if (!csv) throw ConfigError("cannot write " + path);
+}
 
 int run_rl(const RlRunConfig& cfg) {
   const rl::Experiment* e = rl::find_experiment(cfg.name);
@@ -31,6 +44,7 @@ int run_rl(const RlRunConfig& cfg) {
   rl::ExperimentConfig ec;
   ec.seed = static_cast<std::uint64_t>(cfg.seed);
   ec.runs = cfg.runs;
+  ec.threads = cfg.threads;
   if (isatty(STDERR_FILENO)) {
     ec.progress = [](double done) {
       const int width = 30, filled = static_cast<int>(done * width + 0.5);
@@ -60,18 +74,14 @@ int run_rl(const RlRunConfig& cfg) {
   }
   std::filesystem::create_directories(cfg.out);
   const std::string base = (std::filesystem::path(cfg.out) / e->name).string();
-  std::ofstream csv(base + ".csv");
-  for (std::size_t i = 0; i < r.csv_header.size(); ++i) csv << (i ? "," : "") << r.csv_header[i];
-  csv << "\n";
-  for (const auto& row : r.csv_rows) {
-    for (std::size_t i = 0; i < row.size(); ++i) csv << (i ? "," : "") << row[i];
-    csv << "\n";
-  }
+  write_csv(base + ".csv", r.csv_header, r.csv_rows);
+  if (!r.episode_rows.empty()) write_csv(base + "-episodes.csv", r.episodes_header, r.episode_rows);
   write_svg(base + ".svg", r.chart);
-  std::printf("\n%s; %.1f s; wrote %s.csv and %s.svg\n",
+  std::printf("\n%s; %.1f s; wrote %s.csv%s and %s.svg\n",
               outside ? (std::to_string(outside) + " figure(s) OUTSIDE the published band").c_str()
                       : "every figure within its published band",
-              seconds, base.c_str(), base.c_str());
+              seconds, base.c_str(),
+              r.episode_rows.empty() ? "" : (", " + base + "-episodes.csv").c_str(), base.c_str());
   return outside ? 1 : 0;
 }
 
@@ -90,11 +100,13 @@ Command add_rl_command(CLI::App& parent) {
                std::numeric_limits<std::int64_t>::max());
   options->add("runs", &cfg->runs, "Independent runs averaged (0: the published number)", 0,
                1'000'000);
+  options->add("threads", &cfg->threads, "Worker threads of the agents that have them (A3C)", 1,
+               256);
   options->add("out", &cfg->out, "Folder for the CSV and the chart");
   return {app, [=] {
             if (list->parsed()) {
               for (const rl::Experiment& e : rl::experiments())
-                std::printf("%-18s %s\n", e.name.c_str(), e.description.c_str());
+                std::printf("%-22s %s\n", e.name.c_str(), e.description.c_str());
               return 0;
             }
             options->resolve();

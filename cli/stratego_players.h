@@ -12,6 +12,7 @@
 #include "cli/options.h"
 #include "cli/players.h"
 #include "cli/zero_player.h"
+#include "core/random_argmax.h"
 #include "engine/ismcts.h"
 #include "games/stratego/state.h"
 
@@ -60,9 +61,8 @@ class GreedyStrategoBot final : public StrategoBot {
     for (int k = 0; k < 16; ++k) deals.push_back(State::deal(obs, rng_));
     ActionList moves;
     deals[0].legal_actions(moves);
-    double best = -1e18;
+    RandomArgmax best(rng_);
     Action pick = moves[0];
-    int ties = 0;
     for (Action a : moves) {
       const int from = a / kCells, to = a % kCells;
       const Rank mine = obs.cells[static_cast<std::size_t>(from)].rank;
@@ -91,13 +91,7 @@ class GreedyStrategoBot final : public StrategoBot {
             combat(n.rank, mine) > 0)
           score -= piece_value(mine);
       }
-      if (score > best) {
-        best = score;
-        pick = a;
-        ties = 1;
-      } else if (score == best && rng_.uniform(static_cast<std::uint32_t>(++ties)) == 0) {
-        pick = a;
-      }
+      if (best.offer(score)) pick = a;
     }
     return pick;
   }

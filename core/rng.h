@@ -3,6 +3,7 @@
 // global instance: every component that draws takes an Rng it was given.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string_view>
@@ -59,6 +60,12 @@ class Rng {
   // An independent generator for a sub-task (a worker, a game), derived
   // deterministically from this one's next output and the index.
   Rng split(std::uint64_t index) { return Rng(next() ^ (0x9E3779B97F4A7C15ULL * (index + 1))); }
+
+  // The raw state, for checkpoints that resume a stream exactly.
+  std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const std::array<std::uint64_t, 4>& s) {
+    for (int i = 0; i < 4; ++i) s_[i] = s[static_cast<std::size_t>(i)];
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

@@ -19,21 +19,10 @@
 #include "core/rng.h"
 #include "nn/buffer.h"
 #include "nn/net_config.h"
+#include "nn/tensor.h"
 #include "nn/winograd.h"
 
 namespace arbor::nn {
-
-template <class T>
-struct Tensor {
-  std::string name;
-  std::vector<int> shape;
-  Buffer<T> value;
-  Buffer<T> grad;      // empty for buffers (BatchNorm running statistics)
-  bool decay = false;  // takes part in the L2 term
-
-  bool trainable() const { return !grad.empty(); }
-  std::size_t size() const { return value.size(); }
-};
 
 inline constexpr double kBatchNormEpsilon = 1e-5;
 inline constexpr double kBatchNormMomentum = 0.1;

@@ -21,6 +21,12 @@ double LrSchedule::at(long step) const {
           std::min(1.0, static_cast<double>(step - warmup_steps) / (total_steps - warmup_steps));
       return min_lr + 0.5 * (base - min_lr) * (1 + std::cos(std::numbers::pi * t));
     }
+    case Kind::kLinear: {
+      if (total_steps <= warmup_steps) return base;
+      const double t =
+          std::min(1.0, static_cast<double>(step - warmup_steps) / (total_steps - warmup_steps));
+      return base + t * (min_lr - base);
+    }
   }
   return base;
 }
@@ -35,21 +41,32 @@ LrSchedule::Kind schedule_kind(const std::string& name) {
   if (name == "constant") return LrSchedule::Kind::kConstant;
   if (name == "step") return LrSchedule::Kind::kStep;
   if (name == "cosine") return LrSchedule::Kind::kCosine;
-  throw NnError("unknown learning-rate schedule '" + name + "' (known: constant, step, cosine)");
+  if (name == "linear") return LrSchedule::Kind::kLinear;
+  throw NnError("unknown learning-rate schedule '" + name +
+                "' (known: constant, step, cosine, linear)");
 }
 
 std::string to_string(OptimizerKind kind) { return kind == OptimizerKind::kAdam ? "adam" : "sgd"; }
 
 Optimizer::Optimizer(const OptimizerConfig& config, const PolicyValueNet<float>& net)
+    : Optimizer(config, net.tensors()) {}
+
+Optimizer::Optimizer(const OptimizerConfig& config, const std::vector<Tensor<float>>& tensors)
     : config_(config) {
-  for (const Tensor<float>& t : net.tensors())
+  for (const Tensor<float>& t : tensors)
     if (t.trainable())
       for (int k = 0; k < moments_per_tensor(); ++k) state_.emplace_back(t.size(), 0.0f);
 }
 
 double Optimizer::step(PolicyValueNet<float>& net) {
+  const double norm = step(net.tensors());
+  net.weights_changed();
+  return norm;
+}
+
+double Optimizer::step(std::vector<Tensor<float>>& tensors) {
   double sq = 0;
-  for (const Tensor<float>& t : net.tensors())
+  for (const Tensor<float>& t : tensors)
     for (float g : t.grad) sq += static_cast<double>(g) * g;
   const double norm = std::sqrt(sq);
   const float scale = config_.clip_norm > 0 && norm > config_.clip_norm
@@ -65,7 +82,7 @@ double Optimizer::step(PolicyValueNet<float>& net) {
     const auto b1 = static_cast<float>(config_.beta1), b2 = static_cast<float>(config_.beta2);
     const auto step_size = static_cast<float>(lr / c1);
     const auto inv_c2 = static_cast<float>(1 / c2), eps = static_cast<float>(config_.epsilon);
-    for (Tensor<float>& t : net.tensors()) {
+    for (Tensor<float>& t : tensors) {
       if (!t.trainable()) continue;
       Buffer<float>& m = state_[slot];
       Buffer<float>& v = state_[slot + 1];
@@ -79,7 +96,7 @@ double Optimizer::step(PolicyValueNet<float>& net) {
     }
   } else {
     const auto mu = static_cast<float>(config_.momentum);
-    for (Tensor<float>& t : net.tensors()) {
+    for (Tensor<float>& t : tensors) {
       if (!t.trainable()) continue;
       Buffer<float>& vel = state_[slot];
       for (std::size_t i = 0; i < t.size(); ++i) {
@@ -89,7 +106,6 @@ double Optimizer::step(PolicyValueNet<float>& net) {
       slot += static_cast<std::size_t>(k);
     }
   }
-  net.weights_changed();
   return norm;
 }
 

@@ -12,13 +12,13 @@
 namespace arbor::nn {
 
 struct LrSchedule {
-  enum class Kind { kConstant, kStep, kCosine };
+  enum class Kind { kConstant, kStep, kCosine, kLinear };
   Kind kind = Kind::kConstant;
   double base = 0.01;
   int warmup_steps = 0;   // linear ramp from 0 to base
   int step_every = 1000;  // kStep: multiply by step_gamma every step_every steps
   double step_gamma = 0.1;
-  int total_steps = 0;  // kCosine: reaches min_lr at total_steps
+  int total_steps = 0;  // kCosine, kLinear: reaches min_lr at total_steps
   double min_lr = 0;
 
   double at(long step) const;
@@ -34,7 +34,8 @@ struct OptimizerConfig {
   double clip_norm = 0;                               // 0: no clipping
 };
 
-// Parses "sgd" / "adam" and "constant" / "step" / "cosine"; throws NnError.
+// Parses "sgd" / "adam" and "constant" / "step" / "cosine" / "linear";
+// throws NnError.
 OptimizerKind optimizer_kind(const std::string& name);
 LrSchedule::Kind schedule_kind(const std::string& name);
 std::string to_string(OptimizerKind kind);
@@ -42,10 +43,13 @@ std::string to_string(OptimizerKind kind);
 class Optimizer {
  public:
   Optimizer(const OptimizerConfig& config, const PolicyValueNet<float>& net);
+  // Over any list of tensors (an MLP's); step() must get the same list.
+  Optimizer(const OptimizerConfig& config, const std::vector<Tensor<float>>& tensors);
 
   // Clips the gradients (if configured), updates every trainable tensor and
   // refreshes the net. Returns the gradient norm before clipping.
   double step(PolicyValueNet<float>& net);
+  double step(std::vector<Tensor<float>>& tensors);
 
   long steps() const { return step_; }
   double learning_rate() const { return config_.lr.at(step_); }

@@ -8,46 +8,10 @@
 #include "rl/agents/linear.h"
 #include "rl/agents/tabular.h"
 #include "rl/envs/toy_text.h"
+#include "rl/experiment_helpers.h"
 
 namespace arbor::rl {
 namespace {
-
-double mean_of(const std::vector<double>& v, std::size_t from, std::size_t to) {
-  to = std::min(to, v.size());
-  double s = 0;
-  for (std::size_t i = from; i < to; ++i) s += v[i];
-  return to > from ? s / static_cast<double>(to - from) : 0.0;
-}
-
-std::vector<double> steps_axis(std::size_t n, double first = 1) {
-  std::vector<double> x(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = first + static_cast<double>(i);
-  return x;
-}
-
-// Curves as CSV columns: x, then one column per curve sharing the first
-// curve's x (the published bands, two points each, stay in the chart).
-void curves_to_csv(ExperimentReport& r, const std::string& x_name) {
-  r.csv_header = {x_name};
-  const std::size_t n = r.chart.series.empty() ? 0 : r.chart.series[0].x.size();
-  std::vector<const ChartSeries*> curves;
-  for (const auto& s : r.chart.series)
-    if (s.x.size() == n && s.y.size() == n) curves.push_back(&s);
-  for (const ChartSeries* s : curves) r.csv_header.push_back(s->name);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<double> row{r.chart.series[0].x[i]};
-    for (const ChartSeries* s : curves) row.push_back(s->y[i]);
-    r.csv_rows.push_back(std::move(row));
-  }
-}
-
-// A published band, drawn as its two edges over the x range it is about.
-void add_band(Chart& c, const std::string& name, double x0, double x1, double low, double high) {
-  c.series.push_back({name + " (low)", {x0, x1}, {low, low}, {}, {}, false});
-  c.series.push_back({name + " (high)", {x0, x1}, {high, high}, {}, {}, false});
-}
-
-int runs_or(const ExperimentConfig& c, int published) { return c.runs > 0 ? c.runs : published; }
 
 ExperimentReport bandit_testbed(const ExperimentConfig& c) {
   using Rule = BanditAgentConfig::Rule;
@@ -375,7 +339,12 @@ const std::vector<Experiment>& experiments() {
       {"dyna-maze", "Dyna-Q with 0, 5 and 50 planning steps on the maze", dyna_maze},
       {"mountain-car", "semi-gradient SARSA with tile coding on Mountain Car", mountain_car},
   };
-  return all;
+  static const std::vector<Experiment> with_deep = [] {
+    std::vector<Experiment> v = all;
+    for (Experiment& e : deep_experiments()) v.push_back(std::move(e));
+    return v;
+  }();
+  return with_deep;
 }
 
 const Experiment* find_experiment(const std::string& name) {

@@ -16,7 +16,8 @@ namespace arbor::rl {
 
 struct ExperimentConfig {
   std::uint64_t seed = 1;
-  int runs = 0;  // 0: the published number of runs
+  int runs = 0;     // 0: the published number of runs
+  int threads = 2;  // for the agents with worker threads (A3C)
   // Called now and then with the share done (a progress bar on a terminal).
   std::function<void(double)> progress;
 };
@@ -34,6 +35,10 @@ struct ExperimentReport {
   Chart chart;
   std::vector<std::string> csv_header;
   std::vector<std::vector<double>> csv_rows;
+  // Per-episode statistics of the training runs, where the agents log them
+  // (written as NAME-episodes.csv).
+  std::vector<std::string> episodes_header;
+  std::vector<std::vector<double>> episode_rows;
 };
 
 struct Experiment {

@@ -47,7 +47,13 @@ class CellSet {
   int size() const { return size_; }
   bool empty() const { return size_ == 0; }
   int operator[](int i) const { return cells_[static_cast<std::size_t>(i)]; }
-  bool operator==(const CellSet&) const = default;
+  // Equal as sets: the order of insertion (and stale slots) does not count.
+  bool operator==(const CellSet& other) const {
+    if (size_ != other.size_) return false;
+    for (int i = 0; i < size_; ++i)
+      if (!other.contains(cells_[static_cast<std::size_t>(i)])) return false;
+    return true;
+  }
 
  private:
   std::array<std::int16_t, kMaxCells> cells_{};

@@ -4,27 +4,19 @@
 #include <cmath>
 #include <limits>
 
+#include "core/random_argmax.h"
 #include "rl/envs/toy_text.h"
 #include "rl/random.h"
 
 namespace arbor::rl {
 namespace {
 
-// The arg max with ties broken at random: a greedy agent must not favour
-// the first arm while all values are equal.
+// A greedy agent must not favour the first arm while all values are equal.
 int argmax(const std::vector<double>& v, Rng& rng) {
-  double best = -std::numeric_limits<double>::infinity();
-  int count = 0, pick = 0;
-  for (int i = 0; i < static_cast<int>(v.size()); ++i) {
-    const double x = v[static_cast<std::size_t>(i)];
-    if (x > best) {
-      best = x;
-      count = 1;
-      pick = i;
-    } else if (x == best && rng.uniform(static_cast<std::uint32_t>(++count)) == 0) {
-      pick = i;
-    }
-  }
+  RandomArgmax best(rng);
+  int pick = 0;
+  for (int i = 0; i < static_cast<int>(v.size()); ++i)
+    if (best.offer(v[static_cast<std::size_t>(i)])) pick = i;
   return pick;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/random_argmax.h"
 #include "rl/envs/classic_control.h"
 
 namespace arbor::rl {
@@ -75,15 +76,10 @@ std::vector<int> mountain_car_sarsa(const MountainCarSarsaConfig& cfg, std::uint
   const auto choose = [&](const std::vector<int>& idx) {
     if (cfg.epsilon > 0 && rng.uniform_double() < cfg.epsilon)
       return static_cast<int>(rng.uniform(A));
-    double best = -std::numeric_limits<double>::infinity();
-    int pick = 0, ties = 0;
-    for (int a = 0; a < A; ++a) {
-      const double x = q(idx, a);
-      if (x > best)
-        best = x, pick = a, ties = 1;
-      else if (x == best && rng.uniform(static_cast<std::uint32_t>(++ties)) == 0)
-        pick = a;
-    }
+    RandomArgmax best(rng);
+    int pick = 0;
+    for (int a = 0; a < A; ++a)
+      if (best.offer(q(idx, a))) pick = a;
     return pick;
   };
   std::vector<int> steps_per_episode;

@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "core/random_argmax.h"
+
 namespace arbor::rl {
 namespace {
 
@@ -199,18 +201,10 @@ int epsilon_greedy(const std::vector<double>& q, int state, int actions, double 
   if (rng.uniform_double() < epsilon)
     return static_cast<int>(rng.uniform(static_cast<std::uint32_t>(actions)));
   const auto base = static_cast<std::size_t>(state * actions);
-  double best = -std::numeric_limits<double>::infinity();
-  int pick = 0, count = 0;
-  for (int a = 0; a < actions; ++a) {
-    const double x = q[base + static_cast<std::size_t>(a)];
-    if (x > best) {
-      best = x;
-      pick = a;
-      count = 1;
-    } else if (x == best && rng.uniform(static_cast<std::uint32_t>(++count)) == 0) {
-      pick = a;
-    }
-  }
+  RandomArgmax best(rng);
+  int pick = 0;
+  for (int a = 0; a < actions; ++a)
+    if (best.offer(q[base + static_cast<std::size_t>(a)])) pick = a;
   return pick;
 }
 

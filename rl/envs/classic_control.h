@@ -61,7 +61,8 @@ class MountainCar : public Env<Box, Discrete> {
 };
 
 // Observation (cos theta, sin theta, theta_dot); action the torque in
-// [-2, 2]; reward -(theta^2 + 0.1 theta_dot^2 + 0.001 u^2) on the state
+// [-2, 2] (a torque out of range is clipped, as Gymnasium does, not
+// refused); reward -(theta^2 + 0.1 theta_dot^2 + 0.001 u^2) on the state
 // before the step, theta normalised to [-pi, pi).
 class Pendulum : public Env<Box, Box> {
  public:
@@ -76,8 +77,6 @@ class Pendulum : public Env<Box, Box> {
   void set_state(double theta, double theta_dot);
   double theta() const { return theta_; }
   double theta_dot() const { return theta_dot_; }
-  // Torques out of range are clipped, as Gymnasium does, rather than refused.
-  static constexpr bool kClipsActions = true;
 
  private:
   std::vector<double> observation() const;

@@ -21,6 +21,16 @@ TEST(RlCli, ListRunAndErrors) {
   EXPECT_NE(run.out.find("SARSA return, episodes 401-500"), std::string::npos) << run.out;
   EXPECT_TRUE(std::filesystem::exists(dir.file("cliff-walking.csv")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("cliff-walking.svg")));
+  // A deep-RL experiment also logs every training episode.
+  const auto deep = testing::run_process(
+      {ARBOR_BINARY, "rl", "run", "dqn-cliff-walking", "--runs", "2", "--out", dir.path()});
+  EXPECT_TRUE(deep.exit_code == 0 || deep.exit_code == 1) << deep.err;
+  EXPECT_NE(deep.out.find("share of DQN runs whose greedy path is 13 steps"), std::string::npos)
+      << deep.out;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("dqn-cliff-walking-episodes.csv")));
+  for (const char* name : {"dqn-cartpole", "ppo-cartpole", "trpo-cartpole", "a3c-cartpole",
+                           "ddpg-pendulum", "ppo-pendulum"})
+    EXPECT_NE(list.out.find(name), std::string::npos) << name;
   const auto bad = testing::run_process({ARBOR_BINARY, "rl", "run", "no-such-thing"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("no experiment 'no-such-thing'"), std::string::npos) << bad.err;

@@ -1,4 +1,4 @@
-arbor_test(nn_layers_test winograd_test.cpp gradient_test.cpp)
+arbor_test(nn_layers_test winograd_test.cpp gradient_test.cpp mlp_test.cpp)
 target_link_libraries(nn_layers_test PRIVATE arbor_nn)
 arbor_test(nn_training_test training_test.cpp weight_file_test.cpp ../support/process.cpp)
 target_link_libraries(nn_training_test PRIVATE arbor_nn arbor_games)

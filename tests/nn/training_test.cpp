@@ -203,7 +203,7 @@ TEST(LrSchedule, ShapesAreAsDefined) {
   EXPECT_NEAR(s.at(505), 0.05, 1e-12);
   EXPECT_NEAR(s.at(1000), 0.0, 1e-12);
   EXPECT_THROW(optimizer_kind("rmsprop"), NnError);
-  EXPECT_THROW(schedule_kind("linear"), NnError);
+  EXPECT_THROW(schedule_kind("exponential"), NnError);
 }
 
 }  // namespace

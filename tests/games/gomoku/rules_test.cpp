@@ -85,6 +85,17 @@ TEST(GomokuRules, FivePointsAndWinsMatchABoardScan) {
   }
 }
 
+TEST(GomokuRules, CellSetsCompareAsSets) {
+  CellSet a, b;
+  for (int c : {5, 9, 40, 7}) a.insert(c);
+  for (int c : {40, 7, 12, 5, 9}) b.insert(c);
+  EXPECT_FALSE(a == b);
+  b.erase(12);  // leaves a stale slot behind the live ones
+  EXPECT_TRUE(a == b);
+  a.erase(9);
+  EXPECT_FALSE(a == b);
+}
+
 TEST(GomokuRules, OverlineWinsInFreestyleOnly) {
   // Black a1 b1 c1 e1 f1 (White far away), then d1 makes six in a row.
   const auto six = [](bool exact) {

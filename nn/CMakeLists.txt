@@ -10,3 +10,9 @@ target_compile_options(arbor_nn PRIVATE $<$<CONFIG:Debug>:-O2>)
 if(ARBOR_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   set_source_files_properties(model.cpp inference.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
 endif()
+# nn/ has no polymorphic types, so UBSan's vptr check has nothing to check
+# here, and on Eigen's templates it is a sixth of the sanitizer build's
+# compile time. Every other UBSan check stays.
+if(ARBOR_SANITIZE)
+  target_compile_options(arbor_nn PRIVATE -fno-sanitize=vptr)
+endif()

@@ -73,7 +73,8 @@ class Mlp {
   Buffer<T> x_, delta_, next_delta_, tangent_, next_tangent_;
 };
 
+// The library holds the float net; Mlp<double> (gradient checks) is
+// instantiated by its user from nn/mlp_impl.h.
 extern template class Mlp<float>;
-extern template class Mlp<double>;
 
 }  // namespace arbor::nn

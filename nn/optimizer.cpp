@@ -72,7 +72,7 @@ double Optimizer::step(std::vector<Tensor<float>>& tensors) {
   const float scale = config_.clip_norm > 0 && norm > config_.clip_norm
                           ? static_cast<float>(config_.clip_norm / norm)
                           : 1.0f;
-  const auto lr = static_cast<float>(config_.lr.at(step_));
+  const auto lr = static_cast<float>(config_.lr.at(step_) * rate_scale_);
   ++step_;
   std::size_t slot = 0;
   const int k = moments_per_tensor();

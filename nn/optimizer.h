@@ -52,7 +52,10 @@ class Optimizer {
   double step(std::vector<Tensor<float>>& tensors);
 
   long steps() const { return step_; }
-  double learning_rate() const { return config_.lr.at(step_); }
+  double learning_rate() const { return config_.lr.at(step_) * rate_scale_; }
+  // A factor on the schedule's rate, for callers that anneal by their own
+  // progress (the RL agents by environment steps).
+  void set_rate_scale(double scale) { rate_scale_ = scale; }
   const OptimizerConfig& config() const { return config_; }
 
   // The state, one slot per trainable tensor in the net's order: SGD keeps
@@ -65,6 +68,7 @@ class Optimizer {
  private:
   OptimizerConfig config_;
   long step_ = 0;
+  double rate_scale_ = 1;
   std::vector<Buffer<float>> state_;
 };
 

@@ -172,12 +172,14 @@ ExperimentReport reinforce_cartpole(const ExperimentConfig& c) {
   without.baseline = false;
   without.learning_rate = 5e-4;
   without.max_grad_norm = 0;
-  without.anneal = true;
+  without.episodes_per_update = 4;
+  without.total_steps = 300000;
   ExperimentReport r;
   r.summary =
       "REINFORCE on CartPole-v1 (Sutton & Barto 13.3/13.4), 64x64 tanh actor, gamma "
-      "0.99, one Adam step per episode, 200,000 steps; with a learnt baseline (rates "
-      "1e-3, clip 0.5) and without (rate 5e-4 falling linearly to 0, no clipping); " +
+      "0.99; with a learnt baseline (one Adam step per episode, rates 1e-3, clip 0.5, "
+      "200,000 steps) and without (one step per 4 episodes, rate 5e-4, no clipping, "
+      "300,000 steps); " +
       std::to_string(runs) + " seeds, 100 greedy episodes each.";
   r.chart = cartpole_chart("REINFORCE on CartPole-v1: greedy evaluation (10 episodes)");
   const Line a = run_seeds("REINFORCE with baseline", c, runs, 0, 2,

@@ -14,22 +14,11 @@
 namespace arbor::rl {
 namespace {
 
-nn::OptimizerConfig optimizer_config(double rate, const PolicyGradientConfig& c, long updates) {
-  nn::OptimizerConfig o = adam(rate, c.max_grad_norm);
-  if (c.anneal) {
-    o.lr.kind = nn::LrSchedule::Kind::kLinear;
-    o.lr.total_steps = static_cast<int>(std::max(1L, updates));
-  }
-  return o;
-}
-
-// Optimizer steps a run of `c` will take, for the linear schedules.
-long planned_updates(const PolicyGradientConfig& c) {
-  const long per_update = static_cast<long>(c.envs) * c.n_steps;
-  const long updates = std::max(1L, c.total_steps / std::max(1L, per_update));
-  const long minibatch = std::max(1, c.minibatch);
-  const long minibatches = (per_update + minibatch - 1) / minibatch;
-  return updates * c.epochs * minibatches;
+// With `anneal`, the rates fall linearly to 0 over the run's environment
+// steps, as Stable-Baselines3's linear schedules do.
+double rate_scale(const PolicyGradientConfig& c, long steps) {
+  if (!c.anneal) return 1.0;
+  return std::max(0.0, 1.0 - static_cast<double>(steps) / static_cast<double>(c.total_steps));
 }
 
 // Transitions gathered for one update, row-major observations.
@@ -126,6 +115,11 @@ void update(PolicyValueNets& nets, const Batch& b, std::span<const std::size_t> 
   nets.actor.zero_grad();
   nets.actor.backward(dlogits);
   critic_gradient(nets, b, rows, x);
+}
+
+void set_rate_scale(PolicyValueNets& nets, double scale) {
+  nets.actor_opt.set_rate_scale(scale);
+  nets.critic_opt.set_rate_scale(scale);
 }
 
 void step_optimizers(PolicyValueNets& nets) {
@@ -328,8 +322,8 @@ PolicyValueNets::PolicyValueNets(int obs_size, int actions, const PolicyGradient
                                  Rng& init)
     : actor({obs_size, c.hidden, actions, c.activation, nn::Activation::kLinear}),
       critic({obs_size, c.hidden, 1, c.activation, nn::Activation::kLinear}),
-      actor_opt(optimizer_config(c.learning_rate, c, planned_updates(c)), actor.tensors()),
-      critic_opt(optimizer_config(c.value_learning_rate, c, planned_updates(c)), critic.tensors()) {
+      actor_opt(adam(c.learning_rate, c.max_grad_norm), actor.tensors()),
+      critic_opt(adam(c.value_learning_rate, c.max_grad_norm), critic.tensors()) {
   actor.init(init, c.policy_output_gain);
   critic.init(init);
 }
@@ -355,8 +349,8 @@ PolicyGradientResult reinforce(const PolicyGradientConfig& c,
   std::vector<float> x(static_cast<std::size_t>(b.obs_size));
   std::vector<float> rewards, values;
   long steps = 0;
+  int pending = 0;  // episodes in the batch
   for (std::uint64_t episode = 0; steps < c.total_steps; ++episode) {
-    b.clear();
     rewards.clear();
     values.clear();
     std::vector<double> obs = env->reset(seed + episode).first;
@@ -382,18 +376,22 @@ PolicyGradientResult reinforce(const PolicyGradientConfig& c,
       obs = std::move(r.observation);
     }
     out.curve.add_episode(steps, ret, steps - begin);
-    const std::size_t t_max = rewards.size();
-    b.advantages.resize(t_max);
-    b.returns.resize(t_max);
+    const std::size_t t_max = rewards.size(), first = b.returns.size();
+    b.advantages.resize(first + t_max);
+    b.returns.resize(first + t_max);
     double g = tail;
     for (std::size_t t = t_max; t-- > 0;) {
       g = rewards[t] + c.gamma * g;
-      b.returns[t] = static_cast<float>(g);
-      b.advantages[t] = static_cast<float>(c.baseline ? g - values[t] : g);
+      b.returns[first + t] = static_cast<float>(g);
+      b.advantages[first + t] = static_cast<float>(c.baseline ? g - values[t] : g);
     }
-    update(out.nets, b, all_rows(t_max), Surrogate::kVanilla, 0, c.entropy_coef, false);
+    if (++pending < c.episodes_per_update && steps < c.total_steps) continue;
+    update(out.nets, b, all_rows(b.size()), Surrogate::kVanilla, 0, c.entropy_coef, false);
+    set_rate_scale(out.nets, rate_scale(c, steps));
     out.nets.actor_opt.step(out.nets.actor.tensors());
     if (c.baseline) out.nets.critic_opt.step(out.nets.critic.tensors());
+    b.clear();
+    pending = 0;
   }
   out.curve.steps = steps;
   out.curve.seconds = seconds_since(start);
@@ -431,6 +429,7 @@ PolicyGradientResult actor_critic(const PolicyGradientConfig& c,
       b.returns = {static_cast<float>(target)};
       b.advantages = {static_cast<float>(target - s.value)};
       update(out.nets, b, row, Surrogate::kVanilla, 0, c.entropy_coef, false);
+      set_rate_scale(out.nets, rate_scale(c, steps));
       step_optimizers(out.nets);
       evaluator.at(steps, out.nets, out.curve);
       if (r.terminated || r.truncated) break;
@@ -454,6 +453,7 @@ PolicyGradientResult a2c(const PolicyGradientConfig& c,
   long steps = 0;
   while (steps < c.total_steps) {
     rollouts.collect(out.nets, c, rng, b, steps, out.curve);
+    set_rate_scale(out.nets, rate_scale(c, steps));
     update(out.nets, b, all_rows(b.size()), Surrogate::kVanilla, 0, c.entropy_coef, false);
     step_optimizers(out.nets);
     evaluator.at(steps, out.nets, out.curve);
@@ -475,6 +475,7 @@ PolicyGradientResult ppo(const PolicyGradientConfig& c,
   const long updates = std::max(1L, c.total_steps / (static_cast<long>(c.envs) * c.n_steps));
   for (long u = 0; u < updates; ++u) {
     rollouts.collect(out.nets, c, rng, b, steps, out.curve);
+    set_rate_scale(out.nets, rate_scale(c, steps));
     const double clip = c.anneal ? c.clip * (1.0 - static_cast<double>(u) / updates) : c.clip;
     for_minibatches(b.size(), c.epochs, c.minibatch, rng, [&](std::span<const std::size_t> rows) {
       update(out.nets, b, rows, Surrogate::kClipped, clip, c.entropy_coef, c.normalize_advantages);
@@ -614,7 +615,7 @@ GaussianPolicyResult ppo_gaussian(const PolicyGradientConfig& c,
   log_std[0].shape = {m};
   log_std[0].value.assign(static_cast<std::size_t>(m), 0.0f);
   log_std[0].grad.assign(static_cast<std::size_t>(m), 0.0f);
-  nn::Optimizer log_std_opt(optimizer_config(c.learning_rate, c, planned_updates(c)), log_std);
+  nn::Optimizer log_std_opt(adam(c.learning_rate, c.max_grad_norm), log_std);
   Evaluator<ContinuousControlEnv> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
@@ -624,6 +625,8 @@ GaussianPolicyResult ppo_gaussian(const PolicyGradientConfig& c,
     out.log_std.assign(log_std[0].value.begin(), log_std[0].value.end());
     rollouts.collect(GaussianDrawer{out.nets, out.log_std, out.low, out.high}, out.nets, c, rng, b,
                      steps, out.curve);
+    set_rate_scale(out.nets, rate_scale(c, steps));
+    log_std_opt.set_rate_scale(rate_scale(c, steps));
     const double clip = c.anneal ? c.clip * (1.0 - static_cast<double>(u) / updates) : c.clip;
     for_minibatches(b.size(), c.epochs, c.minibatch, rng, [&](std::span<const std::size_t> rows) {
       update_gaussian(out.nets, log_std[0], b, rows, clip, c.entropy_coef, c.normalize_advantages);
@@ -652,6 +655,7 @@ PolicyGradientResult trpo(const PolicyGradientConfig& c,
   const int a = actor.config().outputs;
   while (steps < c.total_steps) {
     rollouts.collect(out.nets, c, rng, b, steps, out.curve);
+    set_rate_scale(out.nets, rate_scale(c, steps));
     const int n = static_cast<int>(b.size());
     std::vector<double> adv(b.advantages.begin(), b.advantages.end());
     if (c.normalize_advantages) {
@@ -785,6 +789,7 @@ PolicyGradientResult a3c(const PolicyGradientConfig& c,
         opt.step(to.tensors());
         from.copy_weights_from(to);
       };
+      set_rate_scale(out.nets, rate_scale(c, steps));
       push(local.actor, out.nets.actor, out.nets.actor_opt);
       push(local.critic, out.nets.critic, out.nets.critic_opt);
       steps += c.n_steps;

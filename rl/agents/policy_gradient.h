@@ -2,7 +2,8 @@
 // Mnih et al. 2016; Schulman et al. 2017), each with its own actor MLP and
 // critic MLP:
 //   reinforce      Monte Carlo policy gradient, with or without the critic
-//                  as a baseline; one update per episode
+//                  as a baseline; one update per `episodes_per_update`
+//                  episodes
 //   actor_critic   one-step actor-critic, the TD error as the advantage,
 //                  an update every step
 //   a2c            synchronous advantage actor-critic over `envs` copies,
@@ -33,7 +34,7 @@ struct PolicyGradientConfig {
   nn::Activation activation = nn::Activation::kTanh;
   double learning_rate = 7e-4;        // the actor's
   double value_learning_rate = 7e-4;  // the critic's
-  bool anneal = false;                // both rates (and PPO's clip) fall linearly to 0
+  bool anneal = false;  // the rates (and PPO's clip) fall linearly to 0 over the steps
   double gamma = 0.99;
   double gae_lambda = 1.0;
   double entropy_coef = 0.0;
@@ -43,6 +44,7 @@ struct PolicyGradientConfig {
   long eval_every = 0;
   int eval_episodes = 10;
   bool baseline = true;              // REINFORCE
+  int episodes_per_update = 1;       // REINFORCE: episodes averaged in one step
   int envs = 8;                      // A2C, PPO
   int n_steps = 5;                   // A2C, A3C, PPO: steps per environment per update
   int threads = 2;                   // A3C

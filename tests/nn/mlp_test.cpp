@@ -6,9 +6,13 @@
 #include <cmath>
 
 #include "nn/mlp.h"
+#include "nn/mlp_impl.h"
 #include "nn/optimizer.h"
 
 namespace arbor::nn {
+
+template class Mlp<double>;
+
 namespace {
 
 TEST(Mlp, ForwardMatchesAHandComputedNet) {

@@ -4,6 +4,7 @@
 // episodes, as rl-zoo reports; the chart shows the periodic evaluations.
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 
 #include "rl/agents/ddpg.h"
 #include "rl/agents/dqn.h"
@@ -161,6 +162,16 @@ Chart cartpole_chart(const std::string& title) {
   return {title, "environment step", "mean return (mean of seeds)", {}, 0, 510, 720, 420};
 }
 
+Chart pendulum_chart(const std::string& title) {
+  return {title, "environment step", "mean return (mean of seeds)", {}, -1600, 0, 720, 420};
+}
+
+double pendulum_final_mean(
+    const std::function<std::vector<double>(const std::vector<double>&)>& policy) {
+  auto env = pendulum();
+  return evaluate<ContinuousControlEnv>(*env, policy, kFinalEpisodes, kFinalSeed).mean;
+}
+
 ExperimentReport reinforce_cartpole(const ExperimentConfig& c) {
   const int runs = runs_or(c, 5);
   PolicyGradientConfig with;
@@ -306,22 +317,11 @@ ExperimentReport ppo_pendulum(const ExperimentConfig& c) {
       "10 epochs, gamma 0.9, lambda 0.95, Adam 1e-3, clip 0.2, 64x64 tanh, 100,000 "
       "steps; " +
       std::to_string(runs) + " seeds, 100 deterministic episodes each.";
-  r.chart = {"PPO on Pendulum-v1: deterministic evaluation (10 episodes)",
-             "environment step",
-             "mean return (mean of seeds)",
-             {},
-             -1600,
-             0,
-             720,
-             420};
+  r.chart = pendulum_chart("PPO on Pendulum-v1: deterministic evaluation (10 episodes)");
   const Line line = run_seeds("PPO", c, runs, 0, 1, [&](std::uint64_t s) {
     const GaussianPolicyResult res = ppo_gaussian(cfg, pendulum, s);
-    auto env = pendulum();
-    const double mean = evaluate<ContinuousControlEnv>(
-                            *env, [&](const std::vector<double>& o) { return res.act(o); },
-                            kFinalEpisodes, kFinalSeed)
-                            .mean;
-    return SeedResult{res.curve, mean};
+    return SeedResult{
+        res.curve, pendulum_final_mean([&](const std::vector<double>& o) { return res.act(o); })};
   });
   report(r, {line}, -200, -200, 0);
   return r;
@@ -338,23 +338,13 @@ ExperimentReport ddpg_pendulum(const ExperimentConfig& c) {
       "Gaussian noise 0.1, gamma 0.98, tau 0.005, Adam 1e-3, batch 256, one gradient "
       "step a step, 20,000 steps) but a 64x64 net for 400x300 (rl-zoo: -152 at 20k); " +
       std::to_string(runs) + " seeds, 100 deterministic episodes each.";
-  r.chart = {"DDPG on Pendulum-v1: deterministic evaluation (10 episodes)",
-             "environment step",
-             "mean return (mean of seeds)",
-             {},
-             -1600,
-             0,
-             720,
-             420};
+  r.chart = pendulum_chart("DDPG on Pendulum-v1: deterministic evaluation (10 episodes)");
   const Line line = run_seeds("DDPG", c, runs, 0, 1, [&](std::uint64_t s) {
     Ddpg agent(cfg, pendulum, s);
     agent.train();
-    auto env = pendulum();
-    const double mean = evaluate<ContinuousControlEnv>(
-                            *env, [&](const std::vector<double>& o) { return agent.act(o); },
-                            kFinalEpisodes, kFinalSeed)
-                            .mean;
-    return SeedResult{agent.curve(), mean};
+    return SeedResult{agent.curve(), pendulum_final_mean([&](const std::vector<double>& o) {
+                        return agent.act(o);
+                      })};
   });
   report(r, {line}, -200, -200, 0);
   return r;

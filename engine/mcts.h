@@ -138,16 +138,21 @@ class Mcts {
     auto work = [&](Worker& w) {
       w.completed = 0;
       int budget = 0;
+      // The first worker always completes one playout, so the root has a
+      // move to give even when the clock ran out before the search began.
+      const bool owes_one = &w == &workers_[0];
       while (true) {
-        if (limits.stop != nullptr && limits.stop->load(std::memory_order_relaxed)) break;
-        // The root's cache line is the busiest in the tree: look at it now and then.
-        if (limits.stop_when_proven && config_.solver && (w.completed & 7) == 0 &&
-            arena_[root_].proven.load(std::memory_order_relaxed) != 0)
-          break;
-        if (limits.seconds > 0 &&
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
-                limits.seconds)
-          break;
+        if (!owes_one || w.completed > 0) {
+          if (limits.stop != nullptr && limits.stop->load(std::memory_order_relaxed)) break;
+          // The root's cache line is the busiest in the tree: look at it now and then.
+          if (limits.stop_when_proven && config_.solver && (w.completed & 7) == 0 &&
+              arena_[root_].proven.load(std::memory_order_relaxed) != 0)
+            break;
+          if (limits.seconds > 0 &&
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+                  limits.seconds)
+            break;
+        }
         if (limits.playouts > 0 && budget == 0) {
           const int first = claimed.fetch_add(kChunk, std::memory_order_relaxed);
           budget = std::clamp(limits.playouts - first, 0, kChunk);

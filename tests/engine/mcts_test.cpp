@@ -1,6 +1,8 @@
 // Bookkeeping of the MCTS core: visit counts, reproducibility, the memory cap.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "engine/mcts.h"
 #include "games/tictactoe.h"
 
@@ -69,6 +71,25 @@ TEST(Mcts, MemoryCapHoldsAndSearchRunsToItsBudget) {
   // A full arena still gives a sensible move: tic-tac-toe's first move
   // draws anywhere, so only check it is legal and well visited.
   EXPECT_TRUE(tictactoe::State{}.is_legal(summary.best_action()));
+}
+
+// A clock that has run out before the first playout (a loaded machine, a
+// root solver that used the budget) still gives a move: a brain that
+// answers nothing forfeits the game.
+TEST(Mcts, AClockRunOutAtOnceStillGivesAMove) {
+  SearchConfig config;
+  config.seed = 5;
+  Mcts<tictactoe::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
+  mcts.set_root(tictactoe::State{});
+  SearchLimits limits;
+  limits.seconds = 1e-12;
+  const auto summary = mcts.search(limits);
+  EXPECT_GE(summary.playouts, 1);
+  EXPECT_TRUE(tictactoe::State{}.is_legal(summary.best_action()));
+  std::atomic<bool> stop{true};
+  limits.seconds = 0;
+  limits.stop = &stop;
+  EXPECT_GE(mcts.search(limits).playouts, 1);
 }
 
 TEST(Mcts, TakesAnImmediateWin) {

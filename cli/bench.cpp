@@ -1,6 +1,6 @@
 // `arbor bench`: fixed workloads whose figures go into issue notes.
 //   arbor bench                    the search signature workload
-//   arbor bench playouts           light Go playouts per second
+//   arbor bench playouts           light Go playouts and the rollout policy's, per second
 //   arbor bench threads            UCT playouts/s, 1 against 2 threads, side by side
 //   arbor bench nn                 network positions/s and training samples/s
 //   arbor bench gomoku             gomoku playouts/s on the empty 15x15 board
@@ -13,10 +13,12 @@
 #include "cli/bench_search.h"
 #include "cli/command.h"
 #include "cli/options.h"
+#include "cli/zero_run.h"
 #include "core/time_control.h"
 #include "engine/mcts.h"
 #include "games/go/state.h"
 #include "games/gomoku/state.h"
+#include "nn/linear_policy.h"
 
 namespace arbor::cli {
 
@@ -26,28 +28,68 @@ struct PlayoutBenchConfig {
   int size = 0;  // 0: 9, 13 and 19
   double seconds = 2.0;
   std::int64_t seed = 1;
+  std::string rollout_model;  // the fast rollout policy's file; empty: zero weights
 };
 
-int run_playout_bench(const PlayoutBenchConfig& cfg) {
-  std::printf("%-6s %12s %10s %12s\n", "board", "playouts", "seconds", "playouts/s");
-  for (int size : {9, 13, 19}) {
-    if (cfg.size != 0 && cfg.size != size) continue;
-    Rng rng(static_cast<std::uint64_t>(cfg.seed));
-    const go::Board empty(size);
-    long long playouts = 0, score = 0;
-    const auto start = std::chrono::steady_clock::now();
-    double elapsed = 0;
-    while (elapsed < cfg.seconds) {
-      for (int k = 0; k < 256; ++k) {
-        go::Board b = empty;
-        score += b.playout(go::kBlack, rng, 3 * size * size);
-      }
-      playouts += 256;
-      elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Playouts from the empty board for cfg.seconds: (playouts, seconds, sum
+// of final margins).
+template <class Playout>
+std::tuple<long long, double, long long> time_playouts(const PlayoutBenchConfig& cfg, int size,
+                                                       Playout&& playout) {
+  Rng rng(static_cast<std::uint64_t>(cfg.seed));
+  const go::Board empty(size);
+  long long playouts = 0, score = 0;
+  const auto start = std::chrono::steady_clock::now();
+  double elapsed = 0;
+  while (elapsed < cfg.seconds) {
+    for (int k = 0; k < 64; ++k) {
+      go::Board b = empty;
+      score += playout(b, rng);
     }
-    std::printf("%2dx%-3d %12lld %10.2f %12.0f   (mean final margin %+.2f for Black)\n", size, size,
-                playouts, elapsed, static_cast<double>(playouts) / elapsed,
-                static_cast<double>(score) / static_cast<double>(playouts));
+    playouts += 64;
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return {playouts, elapsed, score};
+}
+
+// Light (uniform, eye-avoiding) playouts and the fast rollout policy's,
+// side by side on each board.
+int run_playout_bench(const PlayoutBenchConfig& cfg) {
+  if (cfg.size != 0 && cfg.size < go::kMinSize)
+    throw ConfigError("size: Go boards are " + std::to_string(go::kMinSize) + ".." +
+                      std::to_string(go::kMaxSize) + " (0: 9, 13 and 19), not " +
+                      std::to_string(cfg.size));
+  std::printf("%-6s %-22s %12s %10s %12s\n", "board", "playouts", "playouts", "seconds",
+              "playouts/s");
+  const std::vector<int> sizes =
+      cfg.size != 0 ? std::vector<int>{cfg.size} : std::vector<int>{9, 13, 19};
+  for (const int size : sizes) {
+    const auto print = [&](const char* kind, const std::tuple<long long, double, long long>& r) {
+      const auto [playouts, elapsed, score] = r;
+      std::printf("%2dx%-3d %-22s %12lld %10.2f %12.0f   (mean final margin %+.2f for Black)\n",
+                  size, size, kind, playouts, elapsed, static_cast<double>(playouts) / elapsed,
+                  static_cast<double>(score) / static_cast<double>(playouts));
+      return static_cast<double>(playouts) / elapsed;
+    };
+    const double light = print("light", time_playouts(cfg, size, [&](go::Board& b, Rng& rng) {
+                                 return b.playout(go::kBlack, rng, 3 * size * size);
+                               }));
+    nn::LinearPolicy policy(go::move_feature::kCount);
+    if (!cfg.rollout_model.empty()) {
+      try {
+        policy = nn::LinearPolicy::load(cfg.rollout_model, rollout_tag_of(go::State(size)));
+      } catch (const nn::NnError& e) {
+        throw ConfigError(std::string("rollout-model: ") + e.what());
+      }
+    }
+    const auto score = [&](std::span<const int> ids) { return policy.score(ids); };
+    const double rollout =
+        print(cfg.rollout_model.empty() ? "rollout policy (zeros)" : "rollout policy",
+              time_playouts(cfg, size, [&](go::Board& b, Rng& rng) {
+                return go::policy_playout(b, go::kBlack, go::kNoPoint, rng, 3 * size * size, score);
+              }));
+    std::printf("%2dx%-3d the rollout policy's playouts take %.1fx the light ones' time\n", size,
+                size, light / rollout);
   }
   return 0;
 }
@@ -230,6 +272,9 @@ Command add_bench_command(CLI::App& parent) {
   options->add("seconds", &cfg->seconds, "Time per board size", 0.01, 3600.0);
   options->add("seed", &cfg->seed, "Seed of the playouts", 0,
                std::numeric_limits<std::int64_t>::max());
+  options->add("rollout-model", &cfg->rollout_model,
+               "A fast rollout policy (rollout-train's .arblin) for its playouts; none: zero "
+               "weights (its cost alone)");
   CLI::App* gomokub =
       app->add_subcommand("gomoku", "Gomoku playouts/s on the empty board, alone and under UCT");
   auto gcfg = std::make_shared<GomokuBenchConfig>();

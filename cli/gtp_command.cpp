@@ -1,4 +1,6 @@
-// `arbor gtp`: the GTP engine, with UCT (rollouts) choosing the moves.
+// `arbor gtp`: the GTP engine, with UCT (rollouts), Arbor-Zero (PUCT with a
+// net) or AlphaGo-style search (two nets and a rollout policy) choosing the
+// moves.
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
@@ -7,6 +9,7 @@
 #include "cli/command.h"
 #include "cli/engine_options.h"
 #include "cli/players.h"
+#include "cli/zero_player.h"
 #include "engine/mcts.h"
 #include "gtp/gtp_engine.h"
 
@@ -24,10 +27,20 @@ struct GtpCommandConfig {
   }
 };
 
-class UctGoPlayer final : public gtp::GoPlayer {
+// A search at the GTP board with any evaluator. `nets` (may be null) holds
+// what the evaluator points into and outlives the search; `net_size` is
+// the one board size the nets play (0: any).
+template <class E>
+class SearchGoPlayer final : public gtp::GoPlayer {
  public:
-  explicit UctGoPlayer(const GtpCommandConfig& cfg)
-      : cfg_(cfg), mcts_(search_config_of(cfg.engine), RolloutEvaluator{}) {}
+  SearchGoPlayer(const GtpCommandConfig& cfg, const SearchConfig& search, E evaluator,
+                 std::shared_ptr<const void> nets = nullptr, int net_size = 0)
+      : cfg_(cfg),
+        nets_(std::move(nets)),
+        net_size_(net_size),
+        mcts_(search, std::move(evaluator)) {}
+
+  bool plays_size(int size) const override { return net_size_ == 0 || size == net_size_; }
 
   go::Point genmove(
       const go::State& position, go::Color color, const gtp::ThinkLimits& limits, bool* resign,
@@ -125,7 +138,9 @@ class UctGoPlayer final : public gtp::GoPlayer {
   }
 
   GtpCommandConfig cfg_;
-  Mcts<go::State, RolloutEvaluator> mcts_;
+  std::shared_ptr<const void> nets_;  // declared before the search: destroyed after it
+  int net_size_;
+  Mcts<go::State, E> mcts_;
   bool synced_ = false;
 };
 
@@ -146,6 +161,38 @@ class RandomGoPlayer final : public gtp::GoPlayer {
  private:
   Rng rng_;
 };
+
+SearchConfig puct_config_of(const EngineSettings& e) {
+  SearchConfig c = search_config_of(e);
+  c.rule = SelectionRule::kPuct;
+  c.expand_visits = 0;
+  return c;
+}
+
+std::unique_ptr<gtp::GoPlayer> make_go_player(const GtpCommandConfig& cfg) {
+  const EngineSettings& e = cfg.engine;
+  if (e.engine == "random")
+    return std::make_unique<RandomGoPlayer>(static_cast<std::uint64_t>(e.seed));
+  if (e.engine == "uct")
+    return std::make_unique<SearchGoPlayer<RolloutEvaluator>>(cfg, search_config_of(e),
+                                                              RolloutEvaluator{});
+  if (e.engine == "zero") {
+    if (e.model.empty()) throw ConfigError("model: --engine zero needs a weight file (--model)");
+    const int size = go_size_of_net(e.model, "model");
+    auto net = std::make_shared<LoadedNetForSearch<go::State>>(e.model, go::State(size), "model");
+    return std::make_unique<SearchGoPlayer<BatchingEvaluator<go::State, nn::InferenceNet>>>(
+        cfg, puct_config_of(e), net->evaluator(), net, size);
+  }
+  if (e.engine == "alphago") {
+    if (e.model.empty())
+      throw ConfigError("model: --engine alphago needs the SL policy net (--model)");
+    const int size = go_size_of_net(e.model, "model");
+    auto nets = std::make_shared<AlphaGoNets<go::State>>(e, go::State(size));
+    return std::make_unique<SearchGoPlayer<AlphaGoLeaf<go::State>>>(cfg, puct_config_of(e),
+                                                                    nets->leaf(), nets, size);
+  }
+  throw ConfigError("engine '" + e.engine + "' does not play Go");
+}
 
 }  // namespace
 
@@ -170,14 +217,7 @@ Command add_gtp_command(CLI::App& parent) {
             g.version = ARBOR_VERSION;
             g.ownership_playouts = cfg->ownership_playouts;
             g.seed = static_cast<std::uint64_t>(cfg->engine.seed);
-            std::unique_ptr<gtp::GoPlayer> player;
-            if (cfg->engine.engine == "random") {
-              player =
-                  std::make_unique<RandomGoPlayer>(static_cast<std::uint64_t>(cfg->engine.seed));
-            } else {
-              player = std::make_unique<UctGoPlayer>(*cfg);
-            }
-            gtp::GtpEngine engine(std::move(player), g);
+            gtp::GtpEngine engine(make_go_player(*cfg), g);
             engine.run(std::cin, std::cout);
             return 0;
           }};

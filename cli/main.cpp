@@ -57,6 +57,13 @@ int main(int argc, char** argv) {
   commands.push_back(arbor::cli::add_gate_command(app));
   commands.push_back(arbor::cli::add_loop_command(app));
   commands.push_back(arbor::cli::add_report_command(app));
+  commands.push_back(arbor::cli::add_expert_games_command(app));
+  commands.push_back(arbor::cli::add_import_sgf_command(app));
+  commands.push_back(arbor::cli::add_sl_train_command(app));
+  commands.push_back(arbor::cli::add_rollout_train_command(app));
+  commands.push_back(arbor::cli::add_rl_policy_command(app));
+  commands.push_back(arbor::cli::add_value_games_command(app));
+  commands.push_back(arbor::cli::add_value_train_command(app));
   commands.push_back(arbor::cli::add_rl_command(app));
 
   // CLI11 would report a misspelt command as "a subcommand is required".

@@ -18,7 +18,10 @@ struct EngineSettings {
   int expand_visits = 1;
   std::int64_t max_memory_mb = 1024;
   std::int64_t seed = 1;
-  std::string model;  // zero: the weight file
+  std::string model;          // zero: the weight file; alphago: the SL policy net
+  std::string value_model;    // alphago: the value net
+  std::string rollout_model;  // alphago: the fast rollout policy
+  double lambda = 0.5;        // alphago: the rollout's share of a leaf's value
 };
 
 // The search configuration an engine's settings describe (UCT, rollouts).

@@ -164,7 +164,8 @@ class StrategoPlayer final : public Player<stratego::State> {
 template <Game S>
 std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& example) {
   if constexpr (std::is_same_v<S, stratego::State>) {
-    if (e.engine == "zero") throw ConfigError("engine zero does not play Stratego");
+    if (e.engine == "zero" || e.engine == "alphago")
+      throw ConfigError("engine " + e.engine + " does not play Stratego");
     StrategoBotSettings s;
     s.kind = e.engine;
     s.playouts = e.playouts > 0 ? e.playouts : 1000;
@@ -173,6 +174,7 @@ std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& ex
     return std::make_unique<StrategoPlayer>(s);
   } else {
     if (e.engine == "zero") return std::make_unique<ZeroPlayer<S>>(e, example);
+    if (e.engine == "alphago") return std::make_unique<AlphaGoPlayer<S>>(e, example);
     if (e.engine != "uct" && e.engine != "random")
       throw ConfigError("engine '" + e.engine + "' plays Stratego only");
     return make_player<S>(e);

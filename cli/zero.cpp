@@ -88,39 +88,8 @@ void add_gate(Options& o, ZeroConfig& c) {
   o.add("threshold", &c.threshold, "Score the candidate needs to be promoted", 0.0, 1.0);
 }
 
-std::string rules_of(const ZeroConfig& c) { return rules_text(c.game); }
-
-// The run's store, checked against (or recording) the game and rules.
 std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
-  if (c.db.empty()) throw ConfigError("db: a store file is required");
-  auto store = selfplay::open_store(c.db);
-  const auto run = store->run();
-  if (!run) {
-    store->set_run({c.game.game, rules_of(c), ""});
-  } else if (run->game != c.game.game || run->rules != rules_of(c)) {
-    throw ConfigError("db: " + c.db + " is a run of '" + run->game + " " + run->rules + "', not '" +
-                      c.game.game + " " + rules_of(c) + "'");
-  }
-  return store;
-}
-
-template <Game S>
-std::int64_t write_model(selfplay::Store& store, const nn::PolicyValueNet<float>& net,
-                         const nn::Optimizer* opt, int generation, const std::string& db,
-                         const S& start, bool promoted, const std::string& metrics,
-                         const std::vector<selfplay::TrainingLog>& logs = {}) {
-  const std::string dir = models_dir(db);
-  std::filesystem::create_directories(dir);
-  char name[32];
-  std::snprintf(name, sizeof name, "gen-%04d.arbnn", generation);
-  const std::string path = (std::filesystem::path(dir) / name).string();
-  nn::save_net(path, net, tag_of(start), opt);
-  return store.add_model({0, generation, path, file_digest(path), metrics, promoted}, logs);
-}
-
-int next_generation(selfplay::Store& store) {
-  const auto rows = store.models();
-  return rows.empty() ? 0 : rows.back().generation + 1;
+  return cli::open_run(c.db, c.game);
 }
 
 // The best usable model, making generation 0 (fresh weights) on a new run.
@@ -130,15 +99,8 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
     if (auto best = newest_usable(store, start, true)) return std::move(*best);
     throw nn::NnError("no promoted generation of this run has a usable weight file");
   }
-  nn::NetConfig nc;
-  const PlaneShape p = start.plane_shape();
-  nc.input_planes = p.planes;
-  nc.height = p.height;
-  nc.width = p.width;
-  nc.num_actions = start.num_actions();
-  nc = nn::with_preset(nc, c.preset);
   Rng rng(static_cast<std::uint64_t>(c.seed));
-  nn::PolicyValueNet<float> net(nc);
+  nn::PolicyValueNet<float> net(net_config_of(start, c.preset));
   net.init(rng);
   write_model(store, net, nullptr, 0, c.db, start, true, "initial");
   return load_model(*store.best_model(), start);
@@ -308,22 +270,15 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
             opts->resolve();
             if (opts->print_config_requested())
               return std::fputs(opts->to_toml().c_str(), stdout), 0;
-            try {
+            return run_reporting_errors(app->get_name(), [&] {
               auto store = open_run(*cfg);
               return with_game(cfg->game, [&](const auto& start) {
                 if (phases == 1) return selfplay_phase(*store, *cfg, start);
                 if (phases == 2) return train_phase(*store, *cfg, start);
                 if (phases == 4) return gate_phase(*store, *cfg, start);
                 return loop(*store, *cfg, start);
-                return 0;
               });
-            } catch (const selfplay::StoreError& e) {
-              std::fprintf(stderr, "arbor %s: error: %s\n", app->get_name().c_str(), e.what());
-              return 1;
-            } catch (const nn::NnError& e) {
-              std::fprintf(stderr, "arbor %s: error: %s\n", app->get_name().c_str(), e.what());
-              return 1;
-            }
+            });
           }};
 }
 

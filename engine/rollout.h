@@ -4,6 +4,8 @@
 // moves are played to the end.
 #pragma once
 
+#include <span>
+
 #include "games/game.h"
 
 namespace arbor {
@@ -23,5 +25,31 @@ Returns random_playout(S state, Rng& rng) {
     return state.returns();
   }
 }
+
+// The playouts as a value: uniform random (or the game's own) ...
+struct RandomRollout {
+  template <Game S>
+  Returns operator()(const S& state, Rng& rng) const {
+    return random_playout(state, rng);
+  }
+};
+
+// ... or drawn from a move policy over the game's move features, for a game
+// that offers them (`state.playout_with(rng, score)`, Go); Policy has
+// `float score(std::span<const int> feature_ids) const` (nn::LinearPolicy).
+// Other games fall back to random playouts.
+template <class Policy>
+struct PolicyRollout {
+  const Policy* policy = nullptr;
+  template <Game S>
+  Returns operator()(const S& state, Rng& rng) const {
+    const auto score = [this](std::span<const int> ids) { return policy->score(ids); };
+    if constexpr (requires { state.playout_with(rng, score); }) {
+      return state.playout_with(rng, score);
+    } else {
+      return random_playout(state, rng);
+    }
+  }
+};
 
 }  // namespace arbor

@@ -118,6 +118,9 @@ std::vector<std::string> known_commands() { return command_list(); }
 
 GtpEngine::GtpEngine(std::unique_ptr<GoPlayer> player, GtpConfig config)
     : player_(std::move(player)), config_(std::move(config)), state_(9), rng_(config_.seed) {
+  // Start on a size the player knows (9x9 unless it plays another only).
+  for (int n = 5; !player_->plays_size(state_.size()) && n <= go::kMaxSize; ++n)
+    if (player_->plays_size(n)) state_ = go::State(n);
   komi_ = state_.rules().komi;
   clocks_[0] = clocks_[1] = start_clock(time_);
 }
@@ -347,7 +350,7 @@ GtpEngine::Reply GtpEngine::dispatch(const std::string& cmd, const std::vector<s
 }
 
 GtpEngine::Reply GtpEngine::set_board_size(int n) {
-  if (n < 5 || n > go::kMaxSize) return {false, "unacceptable size"};
+  if (n < 5 || n > go::kMaxSize || !player_->plays_size(n)) return {false, "unacceptable size"};
   go::Rules rules = state_.rules();
   rules.komi = komi_;
   new_position(go::State(n, rules));
@@ -519,7 +522,8 @@ GtpEngine::Reply GtpEngine::loadsgf(const std::vector<std::string>& args) {
     return {false, "invalid move number"};
   try {
     sgf::GoRecord record = sgf::read_go(text.str());
-    if (record.size < 5) return {false, "cannot load file: unacceptable size"};
+    if (record.size < 5 || !player_->plays_size(record.size))
+      return {false, "cannot load file: unacceptable size"};
     if (move_number > 0 && static_cast<std::size_t>(move_number - 1) < record.moves.size()) {
       const go::Color next = record.moves[static_cast<std::size_t>(move_number - 1)].color;
       record.moves.resize(static_cast<std::size_t>(move_number - 1));

@@ -49,6 +49,9 @@ class GoPlayer {
                             const std::function<bool(const std::vector<MoveInfo>&)>* analysis) = 0;
   // A new position (clear_board, boardsize, undo, loadsgf...).
   virtual void reset() {}
+  // Whether it can play on this board size (a net is for one size); other
+  // sizes are "unacceptable size" to boardsize and loadsgf.
+  virtual bool plays_size(int /*size*/) const { return true; }
 };
 
 struct GtpConfig {

@@ -1,5 +1,5 @@
 add_library(arbor_nn STATIC net_config.cpp winograd.cpp model.cpp loss.cpp optimizer.cpp training.cpp
-  inference.cpp weight_file.cpp mlp.cpp)
+  inference.cpp weight_file.cpp mlp.cpp linear_policy.cpp)
 target_link_libraries(arbor_nn PUBLIC arbor_core PRIVATE Eigen3::Eigen)
 # Eigen unoptimised is two orders of magnitude slower; the debug and
 # sanitizer builds still check this code (bounds, UB), just optimised.

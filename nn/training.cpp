@@ -28,6 +28,10 @@ LossTerms forward_loss(PolicyValueNet<float>& net, const TrainingBatch& batch, d
       policy_value_loss<float>(o.logits, o.values, batch.policy, batch.value, batch.legal,
                                batch.size, c.num_actions, o.dlogits, o.dvalues);
   loss.l2 = net.l2_penalty(l2);
+  if (batch.policy_weight != 1.0f)
+    for (float& d : o.dlogits) d *= batch.policy_weight;
+  if (batch.value_weight != 1.0f)
+    for (float& d : o.dvalues) d *= batch.value_weight;
   return loss;
 }
 }  // namespace

@@ -17,6 +17,10 @@ struct TrainingBatch {
   Buffer<float> policy;             // [size][num_actions], each row sums to 1
   Buffer<float> value;              // [size], z from the mover's view
   std::vector<std::uint8_t> legal;  // [size][num_actions] or empty (all legal)
+  // Weights of the two loss terms: a supervised policy trains with value
+  // weight 0, a value net with policy weight 0.
+  float policy_weight = 1.0f;
+  float value_weight = 1.0f;
 
   void resize(const NetConfig& config, int n, bool with_legal);
 };

@@ -2,6 +2,7 @@
 #include <ctime>
 #include <mutex>
 #include <sstream>
+#include <type_traits>
 
 #include "selfplay/store.h"
 
@@ -60,6 +61,21 @@ const char* const kSchema[] = {
        CREATE TABLE gates (id INTEGER PRIMARY KEY, candidate INTEGER NOT NULL, best INTEGER NOT NULL,
                            wins INTEGER NOT NULL, losses INTEGER NOT NULL, draws INTEGER NOT NULL,
                            promoted INTEGER NOT NULL, created TEXT NOT NULL);)",
+    // version 2: games know their source; models have roles, each with its
+    // own generations (SQLite cannot drop the old UNIQUE, so the table is
+    // rebuilt).
+    R"(ALTER TABLE games ADD COLUMN source TEXT NOT NULL DEFAULT 'selfplay';
+       CREATE INDEX games_by_source ON games (source);
+       CREATE INDEX samples_by_game ON samples (game);
+       CREATE TABLE models_v2 (id INTEGER PRIMARY KEY, role TEXT NOT NULL DEFAULT 'zero',
+                               generation INTEGER NOT NULL, path TEXT NOT NULL,
+                               sha256 TEXT NOT NULL, created TEXT NOT NULL,
+                               metrics TEXT NOT NULL DEFAULT '',
+                               promoted INTEGER NOT NULL DEFAULT 0, UNIQUE (role, generation));
+       INSERT INTO models_v2 (id, role, generation, path, sha256, created, metrics, promoted)
+         SELECT id, 'zero', generation, path, sha256, created, metrics, promoted FROM models;
+       DROP TABLE models;
+       ALTER TABLE models_v2 RENAME TO models;)",
 };
 
 class SqliteStore final : public Store {
@@ -88,8 +104,8 @@ class SqliteStore final : public Store {
     db_.write([&] {
       Statement game(db_.handle(),
                      "INSERT INTO games (model, seed, worker, result, length, moves, seconds, "
-                     "samples, created) "
-                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                     "samples, created, source) "
+                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
       game.bind(1, g.model)
           .bind(2, static_cast<std::int64_t>(g.seed))
           .bind(3, g.worker)
@@ -99,6 +115,7 @@ class SqliteStore final : public Store {
           .bind(7, g.seconds)
           .bind(8, static_cast<std::int64_t>(g.samples.size()))
           .bind(9, now_utc())
+          .bind(10, g.source)
           .step();
       id = sqlite3_last_insert_rowid(db_.handle());
       Statement sample(db_.handle(),
@@ -127,18 +144,57 @@ class SqliteStore final : public Store {
     return scalar("SELECT count(*) FROM samples");
   }
 
+  std::int64_t game_count(const std::string& source) override {
+    std::lock_guard lock(mutex_);
+    Statement st(db_.handle(), "SELECT count(*) FROM games WHERE source = ?");
+    st.bind(1, source);
+    return st.step() ? st.integer(0) : 0;
+  }
+
+  bool has_game(const std::string& source, const std::vector<int>& moves) override {
+    std::lock_guard lock(mutex_);
+    Statement st(db_.handle(), "SELECT 1 FROM games WHERE source = ? AND moves = ? LIMIT 1");
+    st.bind(1, source).bind(2, join_moves(moves));
+    return st.step();
+  }
+
+  std::vector<std::int64_t> sample_ids(const std::string& source, Split split) override {
+    std::lock_guard lock(mutex_);
+    std::string sql = "SELECT s.id FROM samples s JOIN games g ON g.id = s.game WHERE g.source = ?";
+    const std::string every = std::to_string(kHeldOutEvery);
+    if (split == Split::kTrain) sql += " AND g.id % " + every + " != 0";
+    if (split == Split::kHeldOut) sql += " AND g.id % " + every + " = 0";
+    Statement st(db_.handle(), sql + " ORDER BY s.id");
+    st.bind(1, source);
+    std::vector<std::int64_t> out;
+    while (st.step()) out.push_back(st.integer(0));
+    return out;
+  }
+
+  std::vector<StoredSample> samples_by_id(const std::vector<std::int64_t>& ids) override {
+    std::lock_guard lock(mutex_);
+    return snapshot([&] {
+      std::vector<StoredSample> out;
+      Statement st(db_.handle(),
+                   "SELECT s.id, s.ply, s.policy, s.z, g.moves FROM samples s JOIN games g ON "
+                   "g.id = s.game WHERE s.id = ?");
+      for (const std::int64_t id : ids) {
+        st.reset();
+        st.bind(1, id);
+        if (!st.step()) throw StoreError(db_.path() + ": no sample " + std::to_string(id));
+        out.push_back(sample_of(st));
+      }
+      return out;
+    });
+  }
+
   std::vector<StoredSample> sample_window(std::int64_t window, int n, Rng& rng) override {
     std::lock_guard lock(mutex_);
-    std::vector<StoredSample> out;
-    // One read transaction: a consistent snapshot while writers go on.
-    db_.exec("BEGIN");
-    try {
+    return snapshot([&] {
+      std::vector<StoredSample> out;
       const std::int64_t top = scalar("SELECT coalesce(max(id), 0) FROM samples");
       const std::int64_t count = scalar("SELECT count(*) FROM samples");
-      if (count == 0) {
-        db_.exec("COMMIT");
-        return out;
-      }
+      if (count == 0) return out;
       const std::int64_t low = scalar_bound("SELECT coalesce(min(id), 0) FROM samples WHERE id > ?",
                                             std::max<std::int64_t>(0, top - window));
       Statement st(
@@ -153,25 +209,10 @@ class SqliteStore final : public Store {
         st.reset();
         st.bind(1, pick);
         if (!st.step()) continue;
-        StoredSample s;
-        s.id = st.integer(0);
-        const auto ply = static_cast<std::size_t>(st.integer(1));
-        s.policy = decode_policy(st.blob(2));
-        s.z = static_cast<float>(st.real(3));
-        std::vector<int> moves = split_moves(st.text(4), db_.path());
-        if (ply > moves.size())
-          throw StoreError(db_.path() + ": sample " + std::to_string(s.id) +
-                           " lies beyond its game");
-        moves.resize(ply);
-        s.moves = std::move(moves);
-        out.push_back(std::move(s));
+        out.push_back(sample_of(st));
       }
-      db_.exec("COMMIT");
-    } catch (...) {
-      sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
-      throw;
-    }
-    return out;
+      return out;
+    });
   }
 
   std::int64_t add_model(const ModelRow& m, const std::vector<TrainingLog>& logs) override {
@@ -180,14 +221,15 @@ class SqliteStore final : public Store {
     db_.write([&] {
       const std::string when = now_utc();
       Statement st(db_.handle(),
-                   "INSERT INTO models (generation, path, sha256, created, metrics, promoted) "
-                   "VALUES (?, ?, ?, ?, ?, ?)");
+                   "INSERT INTO models (generation, path, sha256, created, metrics, promoted, "
+                   "role) VALUES (?, ?, ?, ?, ?, ?, ?)");
       st.bind(1, static_cast<std::int64_t>(m.generation))
           .bind(2, m.path)
           .bind(3, m.sha256)
           .bind(4, when)
           .bind(5, m.metrics)
           .bind(6, static_cast<std::int64_t>(m.promoted))
+          .bind(7, m.role)
           .step();
       id = sqlite3_last_insert_rowid(db_.handle());
       Statement log(db_.handle(),
@@ -204,28 +246,32 @@ class SqliteStore final : public Store {
 
   std::optional<ModelRow> latest_model() override {
     std::lock_guard lock(mutex_);
-    return one_model("ORDER BY generation DESC LIMIT 1");
+    return one_model("WHERE role = 'zero' ORDER BY generation DESC LIMIT 1");
   }
   std::optional<ModelRow> best_model() override {
     std::lock_guard lock(mutex_);
-    return one_model("WHERE promoted = 1 ORDER BY generation DESC LIMIT 1");
+    return one_model("WHERE role = 'zero' AND promoted = 1 ORDER BY generation DESC LIMIT 1");
   }
-  std::vector<ModelRow> models() override {
+  std::vector<ModelRow> models() override { return models("zero"); }
+  std::vector<ModelRow> models(const std::string& role) override {
     std::lock_guard lock(mutex_);
     std::vector<ModelRow> out;
-    Statement st(
-        db_.handle(),
-        "SELECT id, generation, path, sha256, metrics, promoted FROM models ORDER BY generation");
+    Statement st(db_.handle(),
+                 "SELECT id, generation, path, sha256, metrics, promoted, role FROM models WHERE "
+                 "role = ? ORDER BY generation");
+    st.bind(1, role);
     while (st.step()) out.push_back(model_of(st));
     return out;
   }
 
-  std::vector<TrainingLog> training_logs() override {
+  std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }
+  std::vector<TrainingLog> training_logs(const std::string& role) override {
     std::lock_guard lock(mutex_);
     std::vector<TrainingLog> out;
     Statement st(db_.handle(),
-                 "SELECT model, step, policy_loss, value_loss, l2, lr FROM training ORDER BY step, "
-                 "id");
+                 "SELECT t.model, t.step, t.policy_loss, t.value_loss, t.l2, t.lr FROM training t "
+                 "JOIN models m ON m.id = t.model WHERE m.role = ? ORDER BY t.step, t.id");
+    st.bind(1, role);
     while (st.step())
       out.push_back({st.integer(0), static_cast<long>(st.integer(1)), st.real(2), st.real(3),
                      st.real(4), st.real(5)});
@@ -261,6 +307,36 @@ class SqliteStore final : public Store {
   }
 
  private:
+  // f() inside one read transaction: a consistent snapshot while writers
+  // go on.
+  template <class F>
+  std::invoke_result_t<F> snapshot(F&& f) {
+    db_.exec("BEGIN");
+    try {
+      auto result = f();
+      db_.exec("COMMIT");
+      return result;
+    } catch (...) {
+      sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
+
+  // A row of (id, ply, policy, z, the game's moves).
+  StoredSample sample_of(const Statement& st) const {
+    StoredSample s;
+    s.id = st.integer(0);
+    const auto ply = static_cast<std::size_t>(st.integer(1));
+    s.policy = decode_policy(st.blob(2));
+    s.z = static_cast<float>(st.real(3));
+    std::vector<int> moves = split_moves(st.text(4), db_.path());
+    if (ply > moves.size())
+      throw StoreError(db_.path() + ": sample " + std::to_string(s.id) + " lies beyond its game");
+    moves.resize(ply);
+    s.moves = std::move(moves);
+    return s;
+  }
+
   std::int64_t scalar(const char* sql) {
     Statement st(db_.handle(), sql);
     return st.step() ? st.integer(0) : 0;
@@ -273,11 +349,13 @@ class SqliteStore final : public Store {
   static ModelRow model_of(const Statement& st) {
     return ModelRow{st.integer(0), static_cast<int>(st.integer(1)),
                     st.text(2),    st.text(3),
-                    st.text(4),    st.integer(5) != 0};
+                    st.text(4),    st.integer(5) != 0,
+                    st.text(6)};
   }
   std::optional<ModelRow> one_model(const std::string& tail) {
-    Statement st(db_.handle(),
-                 "SELECT id, generation, path, sha256, metrics, promoted FROM models " + tail);
+    Statement st(
+        db_.handle(),
+        "SELECT id, generation, path, sha256, metrics, promoted, role FROM models " + tail);
     if (!st.step()) return std::nullopt;
     return model_of(st);
   }
@@ -285,8 +363,11 @@ class SqliteStore final : public Store {
   void migrate() {
     db_.write([&] {
       db_.exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
-      Statement get(db_.handle(), "SELECT value FROM meta WHERE key = 'schema_version'");
-      int version = get.step() ? std::stoi(get.text(0)) : 0;
+      int version = 0;
+      {  // finished before the migrations: an open read would lock their tables
+        Statement get(db_.handle(), "SELECT value FROM meta WHERE key = 'schema_version'");
+        if (get.step()) version = std::stoi(get.text(0));
+      }
       if (version > kSchemaVersion)
         throw StoreError(db_.path() + ": schema version " + std::to_string(version) +
                          " is newer than this build knows (" + std::to_string(kSchemaVersion) +

@@ -19,7 +19,20 @@
 
 namespace arbor::selfplay {
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
+
+// Where a game came from: Zero self-play, an expert engine (AlphaGo's
+// supervised data), an imported SGF collection, or another pipeline's
+// self-play; training and evaluation choose their data by it.
+inline const std::string kSelfplaySource = "selfplay";
+inline const std::string kExpertSource = "expert";
+inline const std::string kSgfSource = "sgf";
+inline const std::string kValueSource = "value";  // one position a game, for the value net
+
+// Supervised data is split by game, never by position (the positions of one
+// game are correlated): every tenth game by id is held out.
+inline constexpr int kHeldOutEvery = 10;
+enum class Split { kAll, kTrain, kHeldOut };
 
 struct RunInfo {
   std::string game;    // "tictactoe", "go", ...
@@ -43,6 +56,7 @@ struct GameRecord {
   std::vector<int> moves;
   double seconds = 0;
   std::vector<SampleRecord> samples;
+  std::string source = kSelfplaySource;
 };
 
 // A sample read back for training: the game's moves up to the sample's ply
@@ -59,6 +73,9 @@ struct ModelRow {
   int generation = 0;
   std::string path, sha256, metrics;
   bool promoted = false;
+  // "zero" for the Zero loop's generations; the AlphaGo pipeline's nets
+  // ("sl-policy", "rollout", ...) keep their own generation counts.
+  std::string role = "zero";
 };
 
 struct TrainingLog {
@@ -90,14 +107,25 @@ class Store {
   // n samples drawn uniformly (with replacement) from the newest `window`.
   virtual std::vector<StoredSample> sample_window(std::int64_t window, int n, Rng& rng) = 0;
 
+  // Games and samples of one source (e.g. kExpertSource), for supervised
+  // training: the ids of a split, then the samples themselves.
+  virtual std::int64_t game_count(const std::string& source) = 0;
+  virtual bool has_game(const std::string& source, const std::vector<int>& moves) = 0;
+  virtual std::vector<std::int64_t> sample_ids(const std::string& source, Split split) = 0;
+  virtual std::vector<StoredSample> samples_by_id(const std::vector<std::int64_t>& ids) = 0;
+
   // A new generation and the training log that produced it, in one
   // transaction: a trainer killed before the commit leaves neither.
   virtual std::int64_t add_model(const ModelRow& model,
                                  const std::vector<TrainingLog>& logs = {}) = 0;
+  // The Zero loop's generations (role "zero").
   virtual std::optional<ModelRow> latest_model() = 0;
   virtual std::optional<ModelRow> best_model() = 0;
   virtual std::vector<ModelRow> models() = 0;
-  virtual std::vector<TrainingLog> training_logs() = 0;      // in step order
+  // Any role's, by generation.
+  virtual std::vector<ModelRow> models(const std::string& role) = 0;
+  virtual std::vector<TrainingLog> training_logs() = 0;  // the Zero loop's, in step order
+  virtual std::vector<TrainingLog> training_logs(const std::string& role) = 0;
   virtual void add_gate_result(const GateResult& gate) = 0;  // promotes the candidate if so
   virtual std::vector<GateResult> gate_results() = 0;        // in the order played
 };

@@ -18,6 +18,8 @@ struct TrainConfig {
   double l2 = 1e-4;
   bool augment = true;
   int log_every = 10;
+  float value_weight = 1.0f;   // 0: the policy alone (a supervised policy net)
+  float policy_weight = 1.0f;  // 0: the value alone (AlphaGo's value net)
 };
 
 // The position of a stored sample: `start` with the sample's moves played.
@@ -73,19 +75,22 @@ struct TrainReport {
   nn::LossTerms last;
 };
 
-// `config.steps` steps; throws StoreError if the store holds no samples.
-template <Game S>
-TrainReport train(const S& start, Store& store, nn::PolicyValueNet<float>& net,
-                  nn::Optimizer& optimizer, const TrainConfig& config, Rng& rng,
-                  std::int64_t model) {
+// `config.steps` steps on batches from draw(n, rng) (n samples); throws
+// StoreError if it gives none.
+template <Game S, class Draw>
+TrainReport train_on(const S& start, Draw&& draw, nn::PolicyValueNet<float>& net,
+                     nn::Optimizer& optimizer, const TrainConfig& config, Rng& rng,
+                     std::int64_t model) {
   TrainReport report;
   nn::TrainingBatch batch;
   nn::LossTerms sum;
   int in_sum = 0;
   for (int step = 0; step < config.steps; ++step) {
-    const std::vector<StoredSample> samples = store.sample_window(config.window, config.batch, rng);
+    const std::vector<StoredSample> samples = draw(config.batch, rng);
     if (samples.empty()) throw StoreError("the store holds no samples to train on");
     fill_batch(start, samples, config.augment, rng, batch, net.config());
+    batch.value_weight = config.value_weight;
+    batch.policy_weight = config.policy_weight;
     const nn::StepReport r = nn::train_step(net, optimizer, batch, config.l2);
     report.last = r.loss;
     sum.policy += r.loss.policy;
@@ -99,6 +104,73 @@ TrainReport train(const S& start, Store& store, nn::PolicyValueNet<float>& net,
     }
   }
   return report;
+}
+
+// The Zero trainer's data: uniform over the store's newest window.
+template <Game S>
+TrainReport train(const S& start, Store& store, nn::PolicyValueNet<float>& net,
+                  nn::Optimizer& optimizer, const TrainConfig& config, Rng& rng,
+                  std::int64_t model) {
+  return train_on(
+      start, [&](int n, Rng& r) { return store.sample_window(config.window, n, r); }, net,
+      optimizer, config, rng, model);
+}
+
+// Top-1 accuracy of the net's policy (its most probable legal move against
+// the sample's most probable target move) and the mean squared error of its
+// value, over `samples`, in inference mode; with the top-1 accuracy of a
+// uniform choice among the legal moves (the mean of 1 / legal moves) to
+// compare against.
+struct PolicyAccuracy {
+  double top1 = 0;
+  double uniform_top1 = 0;
+  double value_mse = 0;
+  std::int64_t positions = 0;
+};
+
+template <Game S>
+PolicyAccuracy policy_accuracy(const S& start, const std::vector<StoredSample>& samples,
+                               nn::PolicyValueNet<float>& net, int batch_size = 256) {
+  PolicyAccuracy out;
+  nn::TrainingBatch batch;
+  Rng unused(0);
+  nn::Buffer<float> logits, values;
+  const int actions = net.config().num_actions;
+  for (std::size_t first = 0; first < samples.size();
+       first += static_cast<std::size_t>(batch_size)) {
+    const std::vector<StoredSample> part(
+        samples.begin() + static_cast<std::ptrdiff_t>(first),
+        samples.begin() + static_cast<std::ptrdiff_t>(std::min(
+                              samples.size(), first + static_cast<std::size_t>(batch_size))));
+    fill_batch(start, part, false, unused, batch, net.config());
+    const auto n = static_cast<std::size_t>(batch.size);
+    logits.resize(n * static_cast<std::size_t>(actions));
+    values.resize(n);
+    net.forward(batch.inputs, batch.size, logits, values, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t row = i * static_cast<std::size_t>(actions);
+      int guess = -1, target = -1, legal = 0;
+      for (int a = 0; a < actions; ++a) {
+        if (!batch.legal[row + static_cast<std::size_t>(a)]) continue;
+        ++legal;
+        if (guess < 0 || logits[row + a] > logits[row + static_cast<std::size_t>(guess)]) guess = a;
+        if (target < 0 ||
+            batch.policy[row + a] > batch.policy[row + static_cast<std::size_t>(target)])
+          target = a;
+      }
+      out.top1 += guess == target ? 1 : 0;
+      out.uniform_top1 += 1.0 / legal;
+      const double err = static_cast<double>(values[i]) - batch.value[i];
+      out.value_mse += err * err;
+    }
+    out.positions += static_cast<std::int64_t>(n);
+  }
+  if (out.positions > 0) {
+    out.top1 /= static_cast<double>(out.positions);
+    out.uniform_top1 /= static_cast<double>(out.positions);
+    out.value_mse /= static_cast<double>(out.positions);
+  }
+  return out;
 }
 
 }  // namespace arbor::selfplay

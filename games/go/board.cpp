@@ -372,6 +372,10 @@ int Board::playout(Color to_move, Rng& rng, int max_moves) {
     }
     c = opponent(c);
   }
+  return playout_score();
+}
+
+int Board::playout_score() const {
   // A finished playout leaves almost only single-point regions, each owned
   // by the one colour around it; anything else takes the full flood fill.
   int score = 0;

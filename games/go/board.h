@@ -92,6 +92,9 @@ class Board {
   // mover, from `to_move` until two passes in a row or max_moves; returns
   // the final area score (black minus white).
   int playout(Color to_move, Rng& rng, int max_moves);
+  // The area score (black minus white) of a board a playout finished, fast
+  // when every empty region is one point.
+  int playout_score() const;
 
   // A random move of the kind playouts make, or kNoPoint for pass.
   Point random_move(Color c, Rng& rng) const;

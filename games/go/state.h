@@ -19,6 +19,7 @@
 
 #include "games/game.h"
 #include "games/go/board.h"
+#include "games/go/move_features.h"
 
 namespace arbor::go {
 
@@ -76,6 +77,25 @@ class State : public PerfectInformation<State> {
   // A random playout to the end on the fast board (the rollout evaluator
   // picks this up): eye-avoiding uniform moves, then the area score.
   Returns playout(Rng& rng) const;
+  // The same with moves drawn from a softmax of score(move feature ids)
+  // (games/go/move_features.h): AlphaGo's fast rollout policy.
+  template <class Score>
+  Returns playout_with(Rng& rng, Score&& score) const {
+    if (is_terminal()) return returns();
+    Board b = board_;
+    const Point last = moves_.empty() ? kNoPoint : moves_[moves_.size() - 1].point;
+    const int margin =
+        policy_playout(b, to_move_, last, rng, std::max(0, max_plies() - ply_) + 2, score);
+    const float s = static_cast<float>(margin) - rules_.komi;
+    return s > 0 ? win_for(0) : s < 0 ? win_for(1) : kDraw;
+  }
+
+  // A move into a single-point true eye of the mover's own: never good,
+  // so raw-policy games and rollouts skip it.
+  bool fills_own_eye(Action a) const {
+    const Point p = point_of(a);
+    return p != kNoPoint && board_.is_true_eye(p, to_move_);
+  }
 
   // --- Go
   int size() const { return board_.size(); }

@@ -194,5 +194,71 @@ TEST(MixedEvaluator, LambdaZeroIsValueOnlyAndOneIsRolloutOnly) {
   }
 }
 
+// A stand-in net: priors and a value that depend on the position alone.
+struct HashNet {
+  static constexpr bool kGivesPriors = true;
+  float scale = 1.0f;
+  Returns evaluate(const tictactoe::State& s, const ActionList& a, std::span<float> p, Rng&) {
+    float total = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      total += (p[i] = 1.0f + static_cast<float>((s.hash() >> (i % 32)) & 7));
+    for (float& x : p) x /= total;
+    const float v = scale * (static_cast<float>(s.hash() % 200) / 100.0f - 1.0f);
+    return {v, -v};
+  }
+};
+
+// Priors from one net, the value a random playout's.
+struct PriorsAndRollout {
+  static constexpr bool kGivesPriors = true;
+  HashNet net;
+  Returns evaluate(const tictactoe::State& s, const ActionList& a, std::span<float> p, Rng& rng) {
+    net.evaluate(s, a, p, rng);
+    return random_playout(s, rng);
+  }
+};
+
+// Value only: the priors of the first net, the values of the second.
+struct ValueOnly {
+  static constexpr bool kGivesPriors = true;
+  Returns evaluate(const tictactoe::State& s, const ActionList& a, std::span<float> p, Rng& r) {
+    HashNet{1.0f}.evaluate(s, a, p, r);
+    std::vector<float> unused(p.size());
+    return HashNet{0.5f}.evaluate(s, a, unused, r);
+  }
+};
+
+template <class E>
+std::vector<std::pair<Action, int>> tree_of(E evaluator) {
+  SearchConfig c;
+  c.rule = SelectionRule::kPuct;
+  c.expand_visits = 0;
+  c.seed = 11;
+  Mcts<tictactoe::State, E> mcts(c, std::move(evaluator));
+  mcts.set_root(tictactoe::State{});
+  const SearchSummary s = mcts.search(3000);
+  std::vector<std::pair<Action, int>> out;
+  for (const auto& child : s.children) out.push_back({child.action, child.visits});
+  out.push_back({-1, static_cast<int>(s.nodes)});
+  return out;
+}
+
+// Whole searches, not single leaves: AlphaGo's leaf with lambda 0 searches
+// exactly as the value net alone, with lambda 1 exactly as the prior net
+// with rollouts; in between it is neither.
+TEST(MixedEvaluator, LambdaEndsReduceExactlyToValueOnlyAndRolloutOnlySearch) {
+  using Leaf = MixedEvaluator<PriorAndValue<HashNet, HashNet>>;
+  const auto alphago = [](float lambda) {
+    return tree_of(Leaf{{HashNet{1.0f}, HashNet{0.5f}}, lambda});
+  };
+  EXPECT_EQ(alphago(0.0f), tree_of(ValueOnly{}));
+  EXPECT_EQ(alphago(1.0f), tree_of(PriorsAndRollout{HashNet{1.0f}}));
+  EXPECT_NE(alphago(0.5f), tree_of(ValueOnly{}));
+  EXPECT_NE(alphago(0.5f), tree_of(PriorsAndRollout{HashNet{1.0f}}));
+  // Without a value net, lambda 1 is still the rollout-only search.
+  EXPECT_EQ(tree_of(Leaf{{HashNet{1.0f}, std::nullopt}, 1.0f}),
+            tree_of(PriorsAndRollout{HashNet{1.0f}}));
+}
+
 }  // namespace
 }  // namespace arbor

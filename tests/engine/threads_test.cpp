@@ -93,7 +93,8 @@ TEST(Threads, StopFlagEndsTheSearch) {
   std::atomic<bool> stop{true};
   SearchLimits limits;
   limits.stop = &stop;
-  EXPECT_EQ(mcts.search(limits).playouts, 0);
+  // Only the one playout every search owes its root (so it has a move).
+  EXPECT_EQ(mcts.search(limits).playouts, 1);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 arbor_test(nn_layers_test winograd_test.cpp gradient_test.cpp mlp_test.cpp)
 target_link_libraries(nn_layers_test PRIVATE arbor_nn Eigen3::Eigen)
-arbor_test(nn_training_test training_test.cpp weight_file_test.cpp ../support/process.cpp)
+arbor_test(nn_training_test training_test.cpp weight_file_test.cpp linear_policy_test.cpp ../support/process.cpp)
 target_link_libraries(nn_training_test PRIVATE arbor_nn arbor_games)
 arbor_test(nn_search_test search_test.cpp)
 target_link_libraries(nn_search_test PRIVATE arbor_nn arbor_engine)

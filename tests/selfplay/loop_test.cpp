@@ -247,15 +247,23 @@ TEST(Loop, KilledTrainerLeavesWholeGenerationsAndTheLoopResumes) {
   const int rounds = 6, min_us = 1500000, spread_us = 3000000;
 #endif
   int finished = 0;
+  std::size_t generations = open_store(db, false)->models().size();
   for (int round = 0; round < rounds; ++round) {
     const std::string steps = std::to_string(20 + rng.uniform(600));
     const int status = run_and_kill({"train", "--db", db, "--steps", steps, "--batch", "32"},
                                     min_us + static_cast<int>(rng.uniform(spread_us)));
+    ASSERT_TRUE(intact(db));
+    // A finished run adds its generation; a killed one adds none, or one
+    // when the kill came between its commit and its exit.
+    const std::size_t now = open_store(db, false)->models().size();
     if (WIFEXITED(status)) {
       ASSERT_EQ(WEXITSTATUS(status), 0);
       ++finished;
+      ASSERT_EQ(now, generations + 1);
+    } else {
+      ASSERT_TRUE(now == generations || now == generations + 1) << now << " after " << generations;
     }
-    ASSERT_TRUE(intact(db));
+    generations = now;
     Database d(db, false);
     Statement orphans(d.handle(),
                       "SELECT count(*) FROM training t WHERE NOT EXISTS (SELECT 1 FROM models m "
@@ -277,7 +285,7 @@ TEST(Loop, KilledTrainerLeavesWholeGenerationsAndTheLoopResumes) {
   // counts never repeat: no step is logged twice.
   const auto logs = store->training_logs();
   for (std::size_t i = 1; i < logs.size(); ++i) EXPECT_LT(logs[i - 1].step, logs[i].step);
-  EXPECT_EQ(static_cast<int>(models.size()), 1 + finished);
+  EXPECT_GE(static_cast<int>(models.size()), 1 + finished);
   std::printf("%d of %d trainer runs finished before the kill\n", finished, rounds);
   const auto r = testing::run_process({ARBOR_BINARY, "loop", "--db", db, "--iterations", "1",
                                        "--games", "4", "--steps", "3", "--report-games", "0"});

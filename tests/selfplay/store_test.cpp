@@ -13,6 +13,7 @@
 #include <map>
 #include <thread>
 
+#include "selfplay/sqlite.h"
 #include "selfplay/store.h"
 #include "tests/support/process.h"
 
@@ -181,18 +182,28 @@ TEST(Store, KilledWritersLeaveOnlyWholeGames) {
   Rng rng(2024);
   std::int64_t before = 0;
   for (int round = 0; round < 30; ++round) {
+    int ready[2];
+    ASSERT_EQ(pipe(ready), 0);
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
       // The child writes games as fast as it can until it is killed.
       try {
         auto store = open_store(path, false);
+        const char byte = 1;
+        if (write(ready[1], &byte, 1) != 1) _exit(4);
         for (std::uint64_t k = 0;; ++k)
           store->add_game(synthetic_game(static_cast<std::uint64_t>(round) * 100000 + k, "child"));
       } catch (...) {
         _exit(3);
       }
     }
+    // The kill lands at a random moment of the writing, however slow the
+    // machine is to start the child and open the store.
+    close(ready[1]);
+    char byte = 0;
+    [[maybe_unused]] const auto got = read(ready[0], &byte, 1);
+    close(ready[0]);
     usleep(static_cast<useconds_t>(2000 + rng.uniform(40000)));
     kill(pid, SIGKILL);
     int status = 0;
@@ -235,7 +246,8 @@ TEST(Store, BadFilesGiveClearErrorsAndLoseNothing) {
   }
   {
     Database db(path, false);
-    db.exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+    db.exec("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +
+            "' WHERE key = 'schema_version'");
   }
   // A read-only file: reading works, writing is a clear error, the data stays.
   if (geteuid() != 0) {
@@ -245,6 +257,120 @@ TEST(Store, BadFilesGiveClearErrorsAndLoseNothing) {
         path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   }
   EXPECT_EQ(open_store(path, false)->game_count(), 1);
+}
+
+// Supervised data: games by source, samples split by game into training
+// and held-out sets (every tenth game id held out), models by role.
+TEST(Store, SourcesSplitsAndRoles) {
+  testing::TempDir dir;
+  auto store = open_store(dir.file("run.sqlite"));
+  std::map<std::int64_t, std::int64_t> samples_of_game;
+  for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+    GameRecord g = synthetic_game(seed, "w");
+    g.source = seed % 5 == 1 ? kSelfplaySource : kExpertSource;
+    const std::int64_t id = store->add_game(g);
+    if (g.source == kExpertSource)
+      samples_of_game[id] = static_cast<std::int64_t>(g.samples.size());
+  }
+  EXPECT_EQ(store->game_count(kExpertSource), 20);
+  EXPECT_EQ(store->game_count(kSelfplaySource), 5);
+  EXPECT_EQ(store->game_count(kSgfSource), 0);
+  EXPECT_TRUE(store->has_game(kExpertSource, synthetic_game(2, "").moves));
+  EXPECT_FALSE(store->has_game(kSgfSource, synthetic_game(2, "").moves));
+  EXPECT_FALSE(store->has_game(kSelfplaySource, synthetic_game(2, "").moves));
+
+  std::int64_t train = 0, held = 0;
+  for (const auto& [id, n] : samples_of_game) (id % kHeldOutEvery == 0 ? held : train) += n;
+  const auto train_ids = store->sample_ids(kExpertSource, Split::kTrain);
+  const auto held_ids = store->sample_ids(kExpertSource, Split::kHeldOut);
+  EXPECT_EQ(static_cast<std::int64_t>(train_ids.size()), train);
+  EXPECT_EQ(static_cast<std::int64_t>(held_ids.size()), held);
+  EXPECT_GT(held, 0);
+  EXPECT_EQ(store->sample_ids(kExpertSource, Split::kAll).size(),
+            train_ids.size() + held_ids.size());
+  // Read back by id: the positions of games 10 and 20 (held out; game ids
+  // are the seeds here), in order.
+  const auto back = store->samples_by_id(held_ids);
+  ASSERT_EQ(back.size(), held_ids.size());
+  std::size_t i = 0;
+  for (const std::uint64_t seed : {10u, 20u}) {
+    const GameRecord g = synthetic_game(seed, "");
+    for (std::size_t ply = 0; ply < g.samples.size(); ++ply, ++i) {
+      ASSERT_LT(i, back.size());
+      EXPECT_EQ(back[i].id, held_ids[i]);
+      EXPECT_EQ(back[i].moves, std::vector<int>(g.moves.begin(), g.moves.begin() + ply));
+      EXPECT_EQ(back[i].policy, g.samples[ply].policy);
+    }
+  }
+  EXPECT_EQ(i, back.size());
+  EXPECT_THROW(store->samples_by_id({999999}), StoreError);
+
+  // Roles keep their own generations; the Zero loop sees only its own.
+  store->add_model({0, 0, "gen-0000", "x", "", true, "zero"});
+  store->add_model({0, 0, "sl-0000", "y", "top1=0.5", false, "sl-policy"});
+  store->add_model({0, 1, "sl-0001", "z", "top1=0.6", false, "sl-policy"});
+  EXPECT_EQ(store->models().size(), 1u);
+  EXPECT_EQ(store->latest_model()->path, "gen-0000");
+  ASSERT_EQ(store->models("sl-policy").size(), 2u);
+  EXPECT_EQ(store->models("sl-policy")[1].path, "sl-0001");
+  EXPECT_EQ(store->models("sl-policy")[1].role, "sl-policy");
+  EXPECT_THROW(store->add_model({0, 1, "again", "z", "", false, "sl-policy"}), StoreError);
+}
+
+// A store written by the first schema opens under the second with its
+// games, samples and models kept: games are self-play, models the Zero
+// loop's.
+TEST(Store, MigratesTheFirstSchema) {
+  testing::TempDir dir;
+  const std::string path = dir.file("v1.sqlite");
+  {
+    Database db(path, true);
+    db.exec(R"(CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+      INSERT INTO meta VALUES ('schema_version', '1');
+      CREATE TABLE runs (id INTEGER PRIMARY KEY, game TEXT NOT NULL, rules TEXT NOT NULL,
+                         config TEXT NOT NULL, created TEXT NOT NULL);
+      CREATE TABLE models (id INTEGER PRIMARY KEY, generation INTEGER NOT NULL UNIQUE,
+                           path TEXT NOT NULL, sha256 TEXT NOT NULL, created TEXT NOT NULL,
+                           metrics TEXT NOT NULL DEFAULT '', promoted INTEGER NOT NULL DEFAULT 0);
+      CREATE TABLE games (id INTEGER PRIMARY KEY, model INTEGER NOT NULL, seed INTEGER NOT NULL,
+                          worker TEXT NOT NULL, result REAL NOT NULL, length INTEGER NOT NULL,
+                          moves TEXT NOT NULL, seconds REAL NOT NULL, samples INTEGER NOT NULL,
+                          created TEXT NOT NULL);
+      CREATE TABLE samples (id INTEGER PRIMARY KEY, game INTEGER NOT NULL REFERENCES games(id),
+                            ply INTEGER NOT NULL, policy BLOB NOT NULL, z REAL NOT NULL,
+                            to_move INTEGER NOT NULL, root_value REAL NOT NULL);
+      CREATE TABLE training (id INTEGER PRIMARY KEY, model INTEGER NOT NULL, step INTEGER NOT NULL,
+                             policy_loss REAL NOT NULL, value_loss REAL NOT NULL, l2 REAL NOT NULL,
+                             lr REAL NOT NULL, created TEXT NOT NULL);
+      CREATE TABLE gates (id INTEGER PRIMARY KEY, candidate INTEGER NOT NULL, best INTEGER NOT NULL,
+                          wins INTEGER NOT NULL, losses INTEGER NOT NULL, draws INTEGER NOT NULL,
+                          promoted INTEGER NOT NULL, created TEXT NOT NULL);
+      INSERT INTO runs VALUES (1, 'go', 'size=9', '', 'then');
+      INSERT INTO models VALUES (1, 0, 'gen-0000.arbnn', 'abc', 'then', 'initial', 1);
+      INSERT INTO models VALUES (2, 1, 'gen-0001.arbnn', 'def', 'then', 'policy=2', 0);
+      INSERT INTO games VALUES (1, 1, 7, 'w0', 1.0, 2, '40 41', 0.5, 2, 'then');
+      INSERT INTO samples VALUES (1, 1, 0, X'2800' || X'0000803F', 1.0, 0, 0.1);
+      INSERT INTO samples VALUES (2, 1, 1, X'2900' || X'0000803F', -1.0, 1, 0.2);
+      INSERT INTO training VALUES (1, 2, 10, 2.0, 0.5, 0.01, 0.02, 'then');)");
+  }
+  auto store = open_store(path, false);
+  EXPECT_EQ(store->run()->rules, "size=9");
+  EXPECT_EQ(store->game_count(), 1);
+  EXPECT_EQ(store->game_count(kSelfplaySource), 1);
+  EXPECT_EQ(store->sample_count(), 2);
+  const auto samples = store->samples_by_id({1, 2});
+  EXPECT_EQ(samples[1].moves, std::vector<int>{40});
+  EXPECT_EQ(samples[1].policy, (std::vector<std::pair<int, float>>{{41, 1.0f}}));
+  const auto models = store->models();
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_EQ(models[1].path, "gen-0001.arbnn");
+  EXPECT_EQ(models[1].role, "zero");
+  EXPECT_EQ(store->best_model()->generation, 0);
+  ASSERT_EQ(store->training_logs().size(), 1u);
+  EXPECT_EQ(store->training_logs()[0].step, 10);
+  // New rows go on after the old ones.
+  store->add_model({0, 2, "gen-0002.arbnn", "ghi", "", false});
+  EXPECT_EQ(store->latest_model()->generation, 2);
 }
 
 TEST(Store, PolicyBlobRoundTripsAndDamageIsDetected) {

@@ -174,7 +174,14 @@ std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& ex
     return std::make_unique<StrategoPlayer>(s);
   } else {
     if (e.engine == "zero") return std::make_unique<ZeroPlayer<S>>(e, example);
-    if (e.engine == "alphago") return std::make_unique<AlphaGoPlayer<S>>(e, example);
+    if (e.engine == "alphago") {
+      // The AlphaGo pipeline (its rollout features, its nets) is Go's.
+      if constexpr (std::is_same_v<S, go::State>) {
+        return std::make_unique<AlphaGoPlayer<S>>(e, example);
+      } else {
+        throw ConfigError("engine alphago plays Go only");
+      }
+    }
     if (e.engine != "uct" && e.engine != "random")
       throw ConfigError("engine '" + e.engine + "' plays Stratego only");
     return make_player<S>(e);

@@ -36,16 +36,16 @@ TEST(Loop, LearnsTicTacToe) {
   const std::string db = dir.file("run.sqlite");
   // One game at a time: with one thread the run is reproducible.
 #ifdef NDEBUG
-  const std::string iterations = "10", games = "200", steps = "300";
+  const std::string iterations = "10", games = "200", steps = "300", gate_games = "20";
 #else
-  const std::string iterations = "2", games = "20", steps = "20";
+  const std::string iterations = "2", games = "10", steps = "20", gate_games = "4";
 #endif
   // clang-format off
   const std::vector<std::string> argv{
       ARBOR_BINARY, "loop", "--db", db, "--game", "tictactoe", "--iterations", iterations,
       "--games", games, "--visits", "50", "--steps", steps, "--batch", "64",
       "--optimizer", "adam", "--lr", "0.003", "--seed", "3", "--threads", "1",
-      "--report-games", "0"};
+      "--gate-games", gate_games, "--report-games", "0"};
   // clang-format on
   const auto r = testing::run_process(argv);
   ASSERT_EQ(r.exit_code, 0) << r.err;

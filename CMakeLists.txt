@@ -37,6 +37,9 @@ if(ARBOR_NATIVE)
   # Eigen inlines them (GCC bug 105593, fixed in GCC 13).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     add_compile_options(-Wno-maybe-uninitialized)
+    # The same bug's -Wuninitialized, for the sources that inline Eigen with
+    # optimisation on: they set it off one by one.
+    set(ARBOR_GCC_AVX512_UNINITIALIZED_BUG ON)
   endif()
 endif()
 

@@ -279,14 +279,14 @@ int import_sgf(selfplay::Store& store, const ExpertConfig& c) {
         ++setup;  // the trainer replays samples from an empty board
         continue;
       }
-      const go::State end = sgf::replay(record);  // checks every move
-      (void)end;
+      // One replay checks every move, under the store's rules.
       go::State s = start;
       std::vector<int> moves;
-      for (const go::Move& m : record.moves) {
-        const Action a = s.action_of(m.point);
+      for (std::size_t i = 0; i < record.moves.size(); ++i) {
+        const Action a = s.action_of(record.moves[i].point);
         if (s.is_terminal() || !s.is_legal(a))
-          throw sgf::SgfError(0, "a move the store's rules refuse");
+          throw sgf::SgfError(i < record.move_offsets.size() ? record.move_offsets[i] : 0,
+                              "move " + std::to_string(i + 1) + " is illegal");
         s.apply(a);
         moves.push_back(a);
       }

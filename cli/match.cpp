@@ -38,6 +38,7 @@ struct MatchConfig {
   int timeout_turn_ms = 1000;      // gomoku: INFO timeout_turn
   int playouts = 2000;             // stratego: the bots' budget
   std::int64_t seed = 1;           // stratego: setups and bots
+  std::string setups = "uniform";  // stratego: uniform or guarded
   int games = 10;
   int size = 0;  // 0: 9 for Go, 15 for gomoku
   double komi = 7.0;
@@ -351,8 +352,8 @@ int run_match(MatchConfig cfg) {
   if (cfg.game == "stratego") {
     if (cfg.a.empty() || cfg.b.empty())
       throw ConfigError("both --black and --white bots are needed (random, greedy, pimc, ismcts)");
-    run_stratego_match(
-        {cfg.a, cfg.b, cfg.games, cfg.playouts, static_cast<std::uint64_t>(cfg.seed)});
+    run_stratego_match({cfg.a, cfg.b, cfg.games, cfg.playouts, static_cast<std::uint64_t>(cfg.seed),
+                        cfg.setups == "guarded"});
     return 0;
   }
   if (cfg.size == 0) cfg.size = cfg.game == "gomoku" ? 15 : 9;
@@ -444,6 +445,10 @@ Command add_match_command(CLI::App& parent) {
                100'000'000);
   options->add("seed", &cfg->seed, "Stratego: seed of the setups and the bots", 0,
                std::numeric_limits<std::int64_t>::max());
+  options->add("setups", &cfg->setups,
+               "Stratego: setups dealt uniformly, or guarded (the Flag on the back row behind a "
+               "piece)",
+               {"uniform", "guarded"});
   options->add("size", &cfg->size, "Board size (0: 9 for Go, 15 for gomoku)", 0, gomoku::kMaxSize);
   options->add("rule", &cfg->rule, "Gomoku: five or more wins, or exactly five",
                {"freestyle", "exact"});

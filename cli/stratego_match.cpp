@@ -8,20 +8,66 @@
 namespace arbor::cli {
 namespace {
 
+int positive_number(const std::string& spec, const std::string& key, const std::string& text) {
+  int n = 0;
+  try {
+    std::size_t used = 0;
+    n = std::stoi(text, &used);
+    if (used != text.size()) n = 0;
+  } catch (const std::exception&) {
+    n = 0;
+  }
+  if (n < 1) throw ConfigError("bot '" + spec + "': " + key + " must be a positive number");
+  return n;
+}
+
+// KIND, KIND:PLAYOUTS, or KIND:key=value,key=value with the keys playouts,
+// deals (PIMC's determinizations), depth (playout plies before the
+// material value), rollout (captures or random) and c (UCB1's exploration).
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed) {
   StrategoBotSettings s;
   const auto colon = spec.find(':');
   s.kind = spec.substr(0, colon);
   s.playouts = playouts;
-  if (colon != std::string::npos) {
-    try {
-      s.playouts = std::stoi(spec.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw ConfigError("bot '" + spec + "': the budget after ':' is a number of playouts");
-    }
-    if (s.playouts < 1) throw ConfigError("bot '" + spec + "': the budget must be positive");
-  }
   s.seed = seed;
+  if (colon != std::string::npos) {
+    const std::string rest = spec.substr(colon + 1);
+    if (rest.find('=') == std::string::npos) {
+      s.playouts = positive_number(spec, "the budget after ':'", rest);
+    } else {
+      std::size_t start = 0;
+      while (start <= rest.size()) {
+        const auto comma = std::min(rest.find(',', start), rest.size());
+        const std::string item = rest.substr(start, comma - start);
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+          throw ConfigError("bot '" + spec + "': '" + item + "' is not key=value");
+        const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+        if (key == "playouts") {
+          s.playouts = positive_number(spec, key, value);
+        } else if (key == "deals") {
+          s.determinizations = positive_number(spec, key, value);
+        } else if (key == "depth") {
+          s.rollout_depth = value == "0" ? 0 : positive_number(spec, key, value);
+        } else if (key == "rollout") {
+          if (value != "captures" && value != "random")
+            throw ConfigError("bot '" + spec + "': rollout is captures or random");
+          s.informed_rollouts = value == "captures";
+        } else if (key == "c") {
+          try {
+            s.c_uct = std::stod(value);
+          } catch (const std::exception&) {
+            s.c_uct = -1;
+          }
+          if (!(s.c_uct > 0)) throw ConfigError("bot '" + spec + "': c must be a positive number");
+        } else {
+          throw ConfigError("bot '" + spec + "': no option '" + key +
+                            "' (playouts, deals, depth, rollout, c)");
+        }
+        start = comma + 1;
+      }
+    }
+  }
   make_stratego_bot(s);  // refuses an unknown kind before any game
   return s;
 }
@@ -34,7 +80,9 @@ double run_stratego_match(const StrategoMatchConfig& cfg) {
   for (int g = 0; g < cfg.games; ++g) {
     // Games 2k and 2k + 1 share the armies; the bots trade sides.
     Rng setup(cfg.seed * 1'000'003 + static_cast<std::uint64_t>(g / 2));
-    stratego::State state = stratego::State::random(setup);
+    stratego::State state =
+        stratego::State::random(setup, cfg.guarded_setups ? stratego::State::Setups::kGuarded
+                                                          : stratego::State::Setups::kUniform);
     const bool a_red = g % 2 == 0;
     auto a = make_stratego_bot(
         bot_of(cfg.a, cfg.playouts, cfg.seed * 7 + static_cast<std::uint64_t>(g)));

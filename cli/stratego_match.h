@@ -8,10 +8,13 @@
 namespace arbor::cli {
 
 struct StrategoMatchConfig {
-  std::string a, b;  // "random", "greedy", "pimc", "ismcts", optionally ":PLAYOUTS"
+  // "random", "greedy", "pimc", "ismcts", optionally ":PLAYOUTS" or
+  // ":key=value,..." (playouts, deals, depth, rollout=captures|random)
+  std::string a, b;
   int games = 200;
   int playouts = 2000;
   std::uint64_t seed = 1;
+  bool guarded_setups = false;  // the Flag on the back row behind a piece
 };
 
 // Prints one line per game and a summary; returns a's score in [0, 1].

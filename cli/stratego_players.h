@@ -20,10 +20,11 @@ namespace arbor::cli {
 
 struct StrategoBotSettings {
   std::string kind = "ismcts";
-  int playouts = 1000;        // iterations of a search
-  int determinizations = 8;   // PIMC
-  int rollout_depth = 20;     // plies before the material value
-  double c_uct = 1.41421356;  // UCB1 exploration on values in [0, 1]
+  int playouts = 1000;            // iterations of a search
+  int determinizations = 8;       // PIMC
+  int rollout_depth = 20;         // plies before the material value
+  bool informed_rollouts = true;  // the game's capture-first playout moves, or uniform ones
+  double c_uct = 1.41421356;      // UCB1 exploration on values in [0, 1]
   std::uint64_t seed = 1;
 };
 
@@ -109,9 +110,9 @@ class PimcStrategoBot final : public StrategoBot {
     c.c_uct = static_cast<float>(s_.c_uct);
     c.max_memory = std::size_t{64} << 20;
     const Deal<stratego::State> deal = [&obs](Rng& r) { return stratego::State::deal(obs, r); };
-    return pimc_search<stratego::State>(deal, s_.determinizations, s_.playouts, c,
-                                        CutoffRolloutEvaluator<stratego::State>{s_.rollout_depth},
-                                        rng_);
+    return pimc_search<stratego::State>(
+        deal, s_.determinizations, s_.playouts, c,
+        CutoffRolloutEvaluator<stratego::State>{s_.rollout_depth, s_.informed_rollouts}, rng_);
   }
 
  private:
@@ -124,7 +125,8 @@ class IsmctsStrategoBot final : public StrategoBot {
   explicit IsmctsStrategoBot(const StrategoBotSettings& s)
       : s_(s),
         rng_(s.seed),
-        search_(CutoffRolloutEvaluator<stratego::State>{s.rollout_depth}, s.c_uct) {}
+        search_(CutoffRolloutEvaluator<stratego::State>{s.rollout_depth, s.informed_rollouts},
+                s.c_uct) {}
   Action choose(const stratego::Observation& obs) override {
     const Deal<stratego::State> deal = [&obs](Rng& r) { return stratego::State::deal(obs, r); };
     return search_.search(deal, s_.playouts, rng_);

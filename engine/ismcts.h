@@ -6,7 +6,7 @@
 //     fresh deal every iteration, and UCB over the children that deal
 //     allows, counting for each child how often it was available.
 // Both take the deal as a function, so they cannot look at the true state.
-// Leaves are valued by a cut-off rollout: random moves for a few plies,
+// Leaves are valued by a cut-off rollout: playout moves for a few plies,
 // then the game's own heuristic.
 #pragma once
 
@@ -24,13 +24,21 @@ concept HasHeuristic = requires(const S& s, int player) {
   { s.material(player) } -> std::convertible_to<double>;
 };
 
-// Random moves for at most `depth` plies, then the heuristic (in [-1, 1])
-// for each player when the game has not ended.
+// A game's own playout move, for a dealt (fully known) state.
+template <class S>
+concept HasPlayoutPolicy = requires(const S& s, const ActionList& moves, Rng& rng) {
+  { s.playout_action(moves, rng) } -> std::convertible_to<Action>;
+};
+
+// At most `depth` plies of playout moves (the game's own policy where it
+// has one and `informed` is set, uniform random ones otherwise), then the
+// heuristic (in [-1, 1]) for each player when the game has not ended.
 template <Game S>
 requires HasHeuristic<S>
 struct CutoffRolloutEvaluator {
   static constexpr bool kGivesPriors = false;
   int depth = 20;
+  bool informed = true;
   Returns evaluate(const S& state, const ActionList& /*actions*/, std::span<float> /*priors*/,
                    Rng& rng) const {
     return rollout(state, rng);
@@ -39,6 +47,12 @@ struct CutoffRolloutEvaluator {
     ActionList moves;
     for (int ply = 0; ply < depth && !s.is_terminal(); ++ply) {
       s.legal_actions(moves);
+      if constexpr (HasPlayoutPolicy<S>) {
+        if (informed) {
+          s.apply(s.playout_action(moves, rng));
+          continue;
+        }
+      }
       s.apply(moves[rng.uniform(static_cast<std::uint32_t>(moves.size()))]);
     }
     if (s.is_terminal()) return s.returns();

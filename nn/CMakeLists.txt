@@ -3,12 +3,14 @@ add_library(arbor_nn STATIC net_config.cpp winograd.cpp model.cpp loss.cpp optim
 target_link_libraries(arbor_nn PUBLIC arbor_core PRIVATE Eigen3::Eigen)
 # Eigen unoptimised is two orders of magnitude slower; the debug and
 # sanitizer builds still check this code (bounds, UB), just optimised.
-target_compile_options(arbor_nn PRIVATE $<$<CONFIG:Debug>:-O2>)
+# Line tables (-g1) are what sanitizer reports need; full debug information
+# on Eigen's inlined templates doubles these sources' compile time.
+target_compile_options(arbor_nn PRIVATE "$<$<CONFIG:Debug>:-O2;-g1>")
 # With -O2 under the sanitizers, GCC 12 also reports -Wuninitialized inside
 # its own AVX-512 intrinsic headers as Eigen inlines them (the `__Y = __Y`
 # idiom of GCC bug 105593, fixed in GCC 13). Only these Eigen-heavy sources.
-if(ARBOR_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set_source_files_properties(model.cpp inference.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
+if(ARBOR_GCC_AVX512_UNINITIALIZED_BUG)
+  set_source_files_properties(model.cpp inference.cpp mlp.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
 endif()
 # nn/ has no polymorphic types, so UBSan's vptr check has nothing to check
 # here, and on Eigen's templates it is a sixth of the sanitizer build's

@@ -4,6 +4,7 @@
 // tell), and the REINFORCE batch of one side's moves.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -45,7 +46,7 @@ Action sample_policy_move(const S& s, nn::InferenceNet& net, Rng& rng, float tem
       if (logits[static_cast<std::size_t>(a)] == top) return a;
   }
   double total = 0;
-  std::vector<double> w(moves.size());
+  std::array<double, kMaxActions> w;  // on the stack: raw-policy games draw a move per ply
   for (std::size_t i = 0; i < moves.size(); ++i)
     total += (w[i] = std::exp((logits[static_cast<std::size_t>(moves[i])] - top) / temperature));
   double x = rng.uniform_double() * total;

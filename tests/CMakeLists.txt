@@ -1,11 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# arbor_test(name [SLOW] sources...). A fresh build has no timings for
+# ctest to schedule by, so SLOW suites (tens of seconds a test under the
+# sanitizers) are given a high cost: started first, they do not run alone
+# at the end while the other core idles.
 function(arbor_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "SLOW" "" "")
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  set(cost 1)
+  if(ARG_SLOW)
+    set(cost 1000)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${cost})
 endfunction()
 
 add_subdirectory(core)

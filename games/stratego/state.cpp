@@ -178,21 +178,26 @@ State State::from_board(const std::string& squares, int to_move) {
   return s;
 }
 
-std::string State::random_setup(Rng& rng) {
-  std::string text(12, '.');
-  std::array<int, 12> squares{};
-  for (int i = 0; i < 12; ++i) squares[static_cast<std::size_t>(i)] = i;
-  for (int i = 11; i > 0; --i)
-    std::swap(squares[static_cast<std::size_t>(i)],
-              squares[rng.uniform(static_cast<std::uint32_t>(i + 1))]);
-  for (std::size_t k = 0; k < kArmy.size(); ++k)
-    text[static_cast<std::size_t>(squares[k])] = rank_letter(kArmy[k]);
-  return text;
+std::string State::random_setup(Rng& rng, Setups setups) {
+  for (;;) {
+    std::string text(12, '.');
+    std::array<int, 12> squares{};
+    for (int i = 0; i < 12; ++i) squares[static_cast<std::size_t>(i)] = i;
+    for (int i = 11; i > 0; --i)
+      std::swap(squares[static_cast<std::size_t>(i)],
+                squares[rng.uniform(static_cast<std::uint32_t>(i + 1))]);
+    for (std::size_t k = 0; k < kArmy.size(); ++k)
+      text[static_cast<std::size_t>(squares[k])] = rank_letter(kArmy[k]);
+    if (setups == Setups::kUniform) return text;
+    // Text squares 0-5 are the back row, 6-11 the row in front, same columns.
+    const auto flag = text.find('F');
+    if (flag < kSize && text[flag + kSize] != '.') return text;  // a rejection draw: uniform
+  }
 }
 
-State State::random(Rng& rng) {
-  const std::string red = random_setup(rng);
-  const std::string blue = random_setup(rng);
+State State::random(Rng& rng, Setups setups) {
+  const std::string red = random_setup(rng, setups);
+  const std::string blue = random_setup(rng, setups);
   return from_setups(red, blue);
 }
 
@@ -426,6 +431,33 @@ double State::material(int player) const {
     if (p.owner == 1 - player) theirs += piece_value(p.rank);
   }
   return (mine - theirs) / total;
+}
+
+Action State::playout_action(const ActionList& moves, Rng& rng) const {
+  Action best = kNoAction;
+  double best_gain = 0;
+  Action quiet[kMaxActions];
+  int quiet_count = 0;
+  for (Action a : moves) {
+    const Piece& attacker = at(a / kCells);
+    const Piece& target = at(a % kCells);
+    if (target.owner < 0) {
+      quiet[quiet_count++] = a;
+      continue;
+    }
+    if (target.rank == kFlag) return a;
+    const int outcome = combat(attacker.rank, target.rank);
+    const double gain = outcome > 0    ? piece_value(target.rank)
+                        : outcome == 0 ? piece_value(target.rank) - piece_value(attacker.rank)
+                                       : -piece_value(attacker.rank);
+    if (gain > best_gain) {
+      best_gain = gain;
+      best = a;
+    }
+  }
+  if (best != kNoAction) return best;
+  if (quiet_count > 0) return quiet[rng.uniform(static_cast<std::uint32_t>(quiet_count))];
+  return moves[rng.uniform(static_cast<std::uint32_t>(moves.size()))];
 }
 
 std::string State::action_to_string(Action a) const {

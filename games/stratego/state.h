@@ -90,9 +90,12 @@ class State {
   // characters, the owner's back row first then the row in front of it,
   // each from the owner's left: M G 3 2 S B F and '.' for empty.
   State();
-  static State random(Rng& rng);
+  // kGuarded setups keep the Flag on the back row behind one of the owner's
+  // own pieces (uniform over such setups), so no opening move reaches it.
+  enum class Setups { kUniform, kGuarded };
+  static State random(Rng& rng, Setups setups = Setups::kUniform);
   static State from_setups(const std::string& red, const std::string& blue);
-  static std::string random_setup(Rng& rng);
+  static std::string random_setup(Rng& rng, Setups setups = Setups::kUniform);
   // Any position, for tests and studies: 36 squares separated by spaces,
   // rows 6 down to 1, each "." (or "~" on a lake), or the owner r / b and
   // the piece letter ("rM", "b2"). Pieces start unmoved and hidden.
@@ -136,6 +139,11 @@ class State {
   int winner() const { return winner_; }
   // Material from `player`'s view, in [-1, 1]: the search's cut-off value.
   double material(int player) const;
+  // A playout move for the mover of this state, where every rank is known
+  // (a dealt state): the Flag when it is in reach, else the capture that
+  // gains most, else a random move among those that do not throw a piece
+  // away (any move when every move does).
+  Action playout_action(const ActionList& moves, Rng& rng) const;
 
  private:
   struct Empty {};

@@ -75,8 +75,10 @@ TEST(AlphaGoCli, ExpertGamesImportSgfAndTheSlPolicy) {
   EXPECT_NE(more.out.find("expert game 62:"), std::string::npos) << more.out;
   EXPECT_EQ(selfplay::open_store(db, false)->game_count(selfplay::kExpertSource), 62);
 
-  // The SGF copies import once; a broken file and a 9x9 game are reported.
+  // The SGF copies import once; a broken file, an illegal move and a 9x9
+  // game are reported.
   std::ofstream(sgf + "/broken.sgf") << "(;GM[1]SZ[5];B[cc";
+  std::ofstream(sgf + "/illegal.sgf") << "(;GM[1]SZ[5];B[cc];W[cc])";
   std::ofstream(sgf + "/nine.sgf") << "(;GM[1]SZ[9];B[ee];W[cc])";
   const std::string imported = dir.file("imported.sqlite");
   const auto first = testing::run_process(
@@ -84,13 +86,16 @@ TEST(AlphaGoCli, ExpertGamesImportSgfAndTheSlPolicy) {
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_GT(distinct_games, 40);
   EXPECT_NE(
-      first.out.find(std::to_string(distinct_games) + " games imported from 62 files; skipped " +
+      first.out.find(std::to_string(distinct_games) + " games imported from 63 files; skipped " +
                      std::to_string(60 - distinct_games) + " already stored"),
       std::string::npos)
       << first.out;
   EXPECT_NE(first.out.find("1 of another size"), std::string::npos) << first.out;
-  EXPECT_NE(first.out.find("1 unreadable"), std::string::npos) << first.out;
+  EXPECT_NE(first.out.find("2 unreadable"), std::string::npos) << first.out;
   EXPECT_NE(first.err.find("broken.sgf"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("illegal.sgf: SGF error at byte 20: move 2 is illegal"),
+            std::string::npos)
+      << first.err;
   const auto again = testing::run_process(
       {ARBOR_BINARY, "import-sgf", "--db", imported, "--size", "5", "--path", sgf});
   EXPECT_NE(again.out.find("0 games imported"), std::string::npos) << again.out;

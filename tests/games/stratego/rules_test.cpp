@@ -62,6 +62,66 @@ TEST(StrategoRules, SetupsAndTheirErrors) {
   for (int i = 0; i < 50; ++i) EXPECT_NO_THROW(State::check_setup(State::random_setup(rng)));
 }
 
+TEST(StrategoRules, GuardedSetupsHideTheFlagBehindAPiece) {
+  Rng rng(11);
+  std::array<int, kSize> flag_columns{};
+  int exposed_uniform = 0;
+  for (int i = 0; i < 400; ++i) {
+    const std::string g = State::random_setup(rng, State::Setups::kGuarded);
+    ASSERT_NO_THROW(State::check_setup(g));
+    const auto flag = g.find('F');
+    ASSERT_LT(flag, static_cast<std::size_t>(kSize)) << g;  // the back row
+    EXPECT_NE(g[flag + kSize], '.') << g;                   // a piece in front of it
+    ++flag_columns[flag];
+    const std::string u = State::random_setup(rng);
+    const auto uf = u.find('F');
+    if (uf >= static_cast<std::size_t>(kSize) || u[uf + kSize] == '.') ++exposed_uniform;
+  }
+  // Every column of the back row holds it (expected 66.7 each; 30 is 4.9
+  // standard deviations below), and a uniform setup often leaves it open.
+  for (int n : flag_columns) EXPECT_GT(n, 30);
+  EXPECT_GT(exposed_uniform, 100);
+}
+
+TEST(StrategoPlayout, TakesTheFlagThenTheBestCaptureAndKeepsItsPieces) {
+  ActionList moves;
+  // The Scout on a2 reaches Blue's Flag; the Marshal could take the General.
+  const State flag = State::from_board(
+      "bF . . . . . "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . bG ~ . "
+      "r2 . . rM bB . "
+      "rF . . . . .");
+  // No Flag in reach: the General (8) rather than the Bomb, which kills.
+  const State capture = State::from_board(
+      "bF . . . . . "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . bG ~ . "
+      ". . . rM bB . "
+      "rF . . . . .");
+  // The Scout next to the Marshal: any move but the attack.
+  const State quiet = State::from_board(
+      "bF . . . . . "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ bM . ~ . "
+      ". . r2 . . . "
+      "rF . . . . .");
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Rng rng(seed);
+    flag.legal_actions(moves);
+    EXPECT_EQ(flag.action_to_string(flag.playout_action(moves, rng)), "a2-a6");
+    capture.legal_actions(moves);
+    EXPECT_EQ(capture.action_to_string(capture.playout_action(moves, rng)), "d2-d3");
+    quiet.legal_actions(moves);
+    const Action a = quiet.playout_action(moves, rng);
+    EXPECT_TRUE(quiet.is_legal(a));
+    EXPECT_NE(quiet.action_to_string(a), "c2-c3");
+  }
+}
+
 TEST(StrategoRules, StepsSlidesLakesAndFixedPieces) {
   const State s = State::from_board(
       "bF . . . . . "

@@ -85,5 +85,30 @@ TEST(StrategoBots, PlayShowsOnlyTheHumansSide) {
   EXPECT_NE(m.out.find("a (greedy) against b (random:5)"), std::string::npos) << m.out;
 }
 
+TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {
+  const auto ok =
+      testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                            "pimc:playouts=60,deals=2,depth=4,rollout=random,c=0.5", "--white",
+                            "ismcts:40", "--games", "2", "--setups", "guarded"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("a (pimc:playouts=60,deals=2,depth=4,rollout=random,c=0.5) against b "
+                        "(ismcts:40)"),
+            std::string::npos)
+      << ok.out;
+  for (const auto& [spec, message] : std::vector<std::pair<std::string, std::string>>{
+           {"pimc:deals=x", "deals must be a positive number"},
+           {"pimc:playouts=0", "playouts must be a positive number"},
+           {"pimc:rollout=smart", "rollout is captures or random"},
+           {"pimc:c=-1", "c must be a positive number"},
+           {"pimc:deals=2,depth", "'depth' is not key=value"},
+           {"pimc:foo=1", "no option 'foo'"},
+           {"ismcts:12x", "the budget after ':' must be a positive number"}}) {
+    const auto bad = testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                                           spec, "--white", "greedy", "--games", "2"});
+    EXPECT_NE(bad.exit_code, 0) << spec;
+    EXPECT_NE(bad.err.find(message), std::string::npos) << spec << ": " << bad.err;
+  }
+}
+
 }  // namespace
 }  // namespace arbor::cli

@@ -1,7 +1,7 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/arbor_version.h @ONLY)
 
 # Everything but main(), so tests can call the subcommands' workloads.
-add_library(arbor_cli_lib STATIC options.cpp engine_options.cpp play.cpp duel.cpp gtp_command.cpp gomocup_command.cpp match.cpp stratego_match.cpp
+add_library(arbor_cli_lib STATIC options.cpp engine_options.cpp play.cpp duel.cpp game_players.cpp gtp_command.cpp gomocup_command.cpp match.cpp stratego_match.cpp
   bench.cpp bench_search.cpp bench_nn.cpp nn_command.cpp zero.cpp report.cpp rl_command.cpp
   alphago.cpp)
 target_include_directories(arbor_cli_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

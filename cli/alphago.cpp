@@ -6,11 +6,11 @@
 // each expert move a sample whose policy is that move alone and whose z is
 // the game's result for the mover; the SL policy net learns to predict the
 // move and reports its top-1 accuracy on the held-out games.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "cli/command.h"
@@ -810,7 +810,7 @@ enum class Step {
 };
 
 Command make(CLI::App& parent, const char* name, const char* help, Step step) {
-  CLI::App* app = parent.add_subcommand(name, help);
+  CLI::App* app = add_subcommand(parent, name, help);
   auto cfg = std::make_shared<ExpertConfig>();
   auto o = std::make_shared<Options>(*app);
   o->add("db", &cfg->db, "The run's SQLite store (created if missing)");
@@ -862,7 +862,7 @@ Command make(CLI::App& parent, const char* name, const char* help, Step step) {
   return {app, [=] {
             o->resolve();
             if (o->print_config_requested()) return std::fputs(o->to_toml().c_str(), stdout), 0;
-            return run_reporting_errors(app->get_name(), [&] {
+            return run_reporting_errors(name_of(*app), [&] {
               try {
                 auto store = open_run(cfg->db, go_of(*cfg));
                 switch (step) {
@@ -883,7 +883,7 @@ Command make(CLI::App& parent, const char* name, const char* help, Step step) {
                 }
                 return 2;
               } catch (const gtp::EngineFailure& e) {
-                std::fprintf(stderr, "arbor %s: error: %s\n", app->get_name().c_str(), e.what());
+                std::fprintf(stderr, "arbor %s: error: %s\n", name_of(*app).c_str(), e.what());
                 return 1;
               }
             });

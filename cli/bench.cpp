@@ -4,7 +4,6 @@
 //   arbor bench threads            UCT playouts/s, 1 against 2 threads, side by side
 //   arbor bench nn                 network positions/s and training samples/s
 //   arbor bench gomoku             gomoku playouts/s on the empty 15x15 board
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -246,10 +245,10 @@ int run_time_bench(const TimeBenchConfig& cfg) {
 
 Command add_bench_command(CLI::App& parent) {
   CLI::App* app =
-      parent.add_subcommand("bench", "Fixed benchmark workloads (default: the search signature)");
-  app->require_subcommand(0, 1);
+      add_subcommand(parent, "bench", "Fixed benchmark workloads (default: the search signature)");
+  require_subcommands(*app, 0, 1);
   CLI::App* timing =
-      app->add_subcommand("time", "Move times against their budgets under a real clock");
+      add_subcommand(*app, "time", "Move times against their budgets under a real clock");
   auto mcfg = std::make_shared<TimeBenchConfig>();
   auto moptions = std::make_shared<Options>(*timing);
   moptions->add("moves", &mcfg->moves, "Moves to play", 1, 1'000'000);
@@ -257,7 +256,7 @@ Command add_bench_command(CLI::App& parent) {
   moptions->add("period", &mcfg->period, "Canadian period, seconds", 0.01, 86400.0);
   moptions->add("stones", &mcfg->stones, "Stones per period", 1, 1000);
   moptions->add("threads", &mcfg->threads, "Search threads", 1, 256);
-  CLI::App* threads = app->add_subcommand("threads", "UCT playouts/s on 9x9, 1 against 2 threads");
+  CLI::App* threads = add_subcommand(*app, "threads", "UCT playouts/s on 9x9, 1 against 2 threads");
   auto tcfg = std::make_shared<ThreadBenchConfig>();
   auto toptions = std::make_shared<Options>(*threads);
   toptions->add("rounds", &tcfg->rounds, "Alternating rounds", 1, 1000);
@@ -265,7 +264,7 @@ Command add_bench_command(CLI::App& parent) {
   toptions->add("expand-visits", &tcfg->expand_visits, "Visits before a leaf is expanded", 0,
                 1 << 20);
   CLI::App* playouts =
-      app->add_subcommand("playouts", "Light Go playouts per second, 1 thread, no tree");
+      add_subcommand(*app, "playouts", "Light Go playouts per second, 1 thread, no tree");
   auto cfg = std::make_shared<PlayoutBenchConfig>();
   auto options = std::make_shared<Options>(*playouts);
   options->add("size", &cfg->size, "Board size (0: 9, 13 and 19)", 0, go::kMaxSize);
@@ -276,14 +275,14 @@ Command add_bench_command(CLI::App& parent) {
                "A fast rollout policy (rollout-train's .arblin) for its playouts; none: zero "
                "weights (its cost alone)");
   CLI::App* gomokub =
-      app->add_subcommand("gomoku", "Gomoku playouts/s on the empty board, alone and under UCT");
+      add_subcommand(*app, "gomoku", "Gomoku playouts/s on the empty board, alone and under UCT");
   auto gcfg = std::make_shared<GomokuBenchConfig>();
   auto goptions = std::make_shared<Options>(*gomokub);
   goptions->add("size", &gcfg->size, "Board size", gomoku::kMinSize, gomoku::kMaxSize);
   goptions->add("rule", &gcfg->rule, "Five or more, or exactly five", {"freestyle", "exact"});
   goptions->add("seconds", &gcfg->seconds, "Seconds per figure", 0.01, 3600.0);
   goptions->add("seed", &gcfg->seed, "Seed", 0, std::numeric_limits<std::int64_t>::max());
-  CLI::App* nnb = app->add_subcommand("nn", "Network forward positions/s and training samples/s");
+  CLI::App* nnb = add_subcommand(*app, "nn", "Network forward positions/s and training samples/s");
   auto ncfg = std::make_shared<NnBenchConfig>();
   auto noptions = std::make_shared<Options>(*nnb);
   noptions->add("preset", &ncfg->preset, "Net preset", {"tiny", "small", "medium", "all"});
@@ -297,31 +296,31 @@ Command add_bench_command(CLI::App& parent) {
   noptions->add("seed", &ncfg->seed, "Seed of the weights and inputs", 0,
                 std::numeric_limits<std::int64_t>::max());
   return {app, [=] {
-            if (gomokub->parsed()) {
+            if (was_given(*gomokub)) {
               goptions->resolve();
               if (goptions->print_config_requested())
                 return std::fputs(goptions->to_toml().c_str(), stdout), 0;
               return run_gomoku_bench(*gcfg);
             }
-            if (nnb->parsed()) {
+            if (was_given(*nnb)) {
               noptions->resolve();
               if (noptions->print_config_requested())
                 return std::fputs(noptions->to_toml().c_str(), stdout), 0;
               return run_nn_bench(*ncfg);
             }
-            if (timing->parsed()) {
+            if (was_given(*timing)) {
               moptions->resolve();
               if (moptions->print_config_requested())
                 return std::fputs(moptions->to_toml().c_str(), stdout), 0;
               return run_time_bench(*mcfg);
             }
-            if (threads->parsed()) {
+            if (was_given(*threads)) {
               toptions->resolve();
               if (toptions->print_config_requested())
                 return std::fputs(toptions->to_toml().c_str(), stdout), 0;
               return run_thread_bench(*tcfg);
             }
-            if (playouts->parsed()) {
+            if (was_given(*playouts)) {
               options->resolve();
               if (options->print_config_requested())
                 return std::fputs(options->to_toml().c_str(), stdout), 0;

@@ -1,5 +1,4 @@
 // `arbor duel`: two built-in engines play N games, colours alternating.
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -7,8 +6,8 @@
 #include "cli/command.h"
 #include "cli/engine_options.h"
 #include "cli/game_choice.h"
+#include "cli/game_players.h"
 #include "cli/match_stats.h"
-#include "cli/stratego_players.h"
 
 namespace arbor::cli {
 
@@ -78,8 +77,8 @@ int duel(const S& start, const DuelConfig& cfg) {
 }  // namespace
 
 Command add_duel_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "duel", "Two built-in engines play a series of games, colours alternating");
+  CLI::App* app = add_subcommand(
+      parent, "duel", "Two built-in engines play a series of games, colours alternating");
   auto cfg = std::make_shared<DuelConfig>();
   auto options = std::make_shared<Options>(*app);
   add_game_options(*options, cfg->game, {"go", "tictactoe", "gomoku", "stratego"});

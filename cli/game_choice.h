@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "cli/options.h"
@@ -65,26 +67,48 @@ inline std::optional<GameChoice> parse_rules(const std::string& game, const std:
   return std::nullopt;
 }
 
-// Calls f(start state) for the chosen game. Throws ConfigError on a size
-// the game does not have.
-template <class F>
-auto with_game(const GameChoice& g, F&& f) -> decltype(f(tictactoe::State{})) {
+// A set of games a command plays; with_game instantiates its work for
+// these alone.
+template <class... S>
+struct Games {};
+using AllGames = Games<tictactoe::State, nim::State, go::State, gomoku::State, stratego::State>;
+
+template <class T, class... S>
+constexpr bool has_game(Games<S...>) {
+  return (std::is_same_v<T, S> || ...);
+}
+template <class First, class... S>
+First first_game(Games<First, S...>);
+
+// Calls f(start state) for the chosen game, one of `Set`. Throws
+// ConfigError on a size the game does not have or a game not in the set.
+template <class Set = AllGames, class F>
+auto with_game(const GameChoice& g, F&& f) {
+  // Every game's work returns the same type; only the set's are compiled.
+  using Result = decltype(f(std::declval<const decltype(first_game(Set{}))&>()));
+  const auto start = [&]<class T>(T state) -> Result {
+    if constexpr (has_game<T>(Set{})) {
+      return f(state);
+    } else {
+      throw ConfigError("game: this command does not play " + g.game);
+    }
+  };
   if (g.game == "go") {
     const int size = g.size == 0 ? 9 : g.size;
     if (size < go::kMinSize || size > go::kMaxSize)
       throw ConfigError("size: Go boards are " + std::to_string(go::kMinSize) + ".." +
                         std::to_string(go::kMaxSize) + ", not " + std::to_string(size));
-    return f(go::State{size});
+    return start(go::State{size});
   }
   if (g.game == "gomoku") {
     const gomoku::Rules rules = gomoku_rules(g);
     if (const std::string problem = rules.validate(); !problem.empty())
       throw ConfigError("size: " + problem);
-    return f(gomoku::State{rules});
+    return start(gomoku::State{rules});
   }
-  if (g.game == "nim") return f(nim::State{});
-  if (g.game == "stratego") return f(stratego::State{});
-  return f(tictactoe::State{});
+  if (g.game == "nim") return start(nim::State{});
+  if (g.game == "stratego") return start(stratego::State{});
+  return start(tictactoe::State{});
 }
 
 }  // namespace arbor::cli

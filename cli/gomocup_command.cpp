@@ -1,7 +1,6 @@
 // `arbor gomocup` (also run as `pbrain-arbor`): the Gomocup brain, with UCT
 // and the threat-aware rollouts choosing the moves, the tree kept between
 // moves, and the manager's time and memory limits obeyed.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -93,8 +92,8 @@ int run_gomocup(const GomocupConfig& cfg, std::istream& in, std::ostream& out) {
 }
 
 Command add_gomocup_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "gomocup", "The Gomocup (piskvork) brain protocol for gomoku on stdin/stdout");
+  CLI::App* app = add_subcommand(
+      parent, "gomocup", "The Gomocup (piskvork) brain protocol for gomoku on stdin/stdout");
   auto cfg = std::make_shared<GomocupConfig>();
   auto options = std::make_shared<Options>(*app);
   add_engine_options(*options, cfg->engine, "");

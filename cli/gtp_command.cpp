@@ -1,7 +1,6 @@
 // `arbor gtp`: the GTP engine, with UCT (rollouts), Arbor-Zero (PUCT with a
 // net) or AlphaGo-style search (two nets and a rollout policy) choosing the
 // moves.
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
 
@@ -197,8 +196,8 @@ std::unique_ptr<gtp::GoPlayer> make_go_player(const GtpCommandConfig& cfg) {
 }  // namespace
 
 Command add_gtp_command(CLI::App& parent) {
-  CLI::App* app =
-      parent.add_subcommand("gtp", "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers)");
+  CLI::App* app = add_subcommand(parent, "gtp",
+                                 "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers)");
   auto cfg = std::make_shared<GtpCommandConfig>();
   auto options = std::make_shared<Options>(*app);
   add_engine_options(*options, cfg->engine, "");

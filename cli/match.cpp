@@ -7,7 +7,6 @@
 // resignation or the move cap, and are scored by area; gomoku games by five
 // in a row or a full board.
 #include <sqlite3.h>
-#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -429,8 +428,8 @@ int run_match(MatchConfig cfg) {
 }  // namespace
 
 Command add_match_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "match", "Two engines play a series of games (Go over GTP, gomoku over Gomocup)");
+  CLI::App* app = add_subcommand(
+      parent, "match", "Two engines play a series of games (Go over GTP, gomoku over Gomocup)");
   auto cfg = std::make_shared<MatchConfig>();
   auto options = std::make_shared<Options>(*app);
   options->add(

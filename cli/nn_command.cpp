@@ -5,7 +5,6 @@
 // eval reads float32 little-endian positions [n][planes][size][size] and
 // writes, per position, the logits then the value (float32): the way an
 // outside implementation checks that it computes the same function.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -117,9 +116,9 @@ int run_eval(const EvalConfig& cfg) {
 }  // namespace
 
 Command add_nn_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("nn", "Create, inspect and evaluate weight files");
-  app->require_subcommand(1);
-  CLI::App* init = app->add_subcommand("init", "Write a freshly initialised network");
+  CLI::App* app = add_subcommand(parent, "nn", "Create, inspect and evaluate weight files");
+  require_subcommands(*app, 1, 1);
+  CLI::App* init = add_subcommand(*app, "init", "Write a freshly initialised network");
   auto icfg = std::make_shared<InitConfig>();
   auto iopt = std::make_shared<Options>(*init);
   iopt->add("out", &icfg->out, "Weight file to write");
@@ -132,10 +131,10 @@ Command add_nn_command(CLI::App& parent) {
   iopt->add("tag", &icfg->tag, "What the planes mean (checked when the net is loaded for a game)");
   iopt->add("random-statistics", &icfg->random_statistics,
             "Random BatchNorm statistics (for comparing implementations)");
-  CLI::App* info = app->add_subcommand("info", "Print a weight file's architecture");
+  CLI::App* info = add_subcommand(*app, "info", "Print a weight file's architecture");
   auto info_path = std::make_shared<std::string>();
-  info->add_option("file", *info_path, "Weight file")->required();
-  CLI::App* eval = app->add_subcommand("eval", "Run a net on raw float32 planes");
+  add_positional(*info, "file", info_path.get(), "Weight file");
+  CLI::App* eval = add_subcommand(*app, "eval", "Run a net on raw float32 planes");
   auto ecfg = std::make_shared<EvalConfig>();
   auto eopt = std::make_shared<Options>(*eval);
   eopt->add("model", &ecfg->model, "Weight file");
@@ -143,13 +142,13 @@ Command add_nn_command(CLI::App& parent) {
   eopt->add("out", &ecfg->out, "Output: per position the logits, then the value (float32)");
   return {app, [=] {
             try {
-              if (init->parsed()) {
+              if (was_given(*init)) {
                 iopt->resolve();
                 if (iopt->print_config_requested())
                   return std::fputs(iopt->to_toml().c_str(), stdout), 0;
                 return run_init(*icfg);
               }
-              if (info->parsed()) return run_info(*info_path);
+              if (was_given(*info)) return run_info(*info_path);
               eopt->resolve();
               if (eopt->print_config_requested())
                 return std::fputs(eopt->to_toml().c_str(), stdout), 0;

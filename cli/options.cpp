@@ -166,4 +166,21 @@ std::string Options::to_toml() const {
   return os.str();
 }
 
+CLI::App* add_subcommand(CLI::App& parent, const std::string& name, const std::string& help) {
+  return parent.add_subcommand(name, help);
+}
+
+void require_subcommands(CLI::App& app, int min, int max) {
+  app.require_subcommand(static_cast<std::size_t>(min), static_cast<std::size_t>(max));
+}
+
+void add_positional(CLI::App& app, const std::string& name, std::string* field,
+                    const std::string& help) {
+  app.add_option(name, *field, help)->required();
+}
+
+bool was_given(const CLI::App& app) { return app.parsed(); }
+
+std::string name_of(const CLI::App& app) { return app.get_name(); }
+
 }  // namespace arbor::cli

@@ -68,4 +68,17 @@ class Options {
   bool print_config_ = false;
 };
 
+// The few CLI11 calls a subcommand makes besides its options. They live in
+// options.cpp so that CLI11's header, which costs 7 to 12 s of compile time
+// in every source that includes it, is compiled twice (here and main.cpp).
+CLI::App* add_subcommand(CLI::App& parent, const std::string& name, const std::string& help);
+// Between `min` and `max` of the app's own subcommands must be given.
+void require_subcommands(CLI::App& app, int min, int max);
+// A required positional argument.
+void add_positional(CLI::App& app, const std::string& name, std::string* field,
+                    const std::string& help);
+// Whether the command line chose this (sub)command.
+bool was_given(const CLI::App& app);
+std::string name_of(const CLI::App& app);
+
 }  // namespace arbor::cli

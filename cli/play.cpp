@@ -1,6 +1,5 @@
 // `arbor play`: a game in the terminal, a human against the engine (or the
 // engine against itself with --human none).
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -8,7 +7,7 @@
 #include "cli/command.h"
 #include "cli/engine_options.h"
 #include "cli/game_choice.h"
-#include "cli/stratego_players.h"
+#include "cli/game_players.h"
 
 namespace arbor::cli {
 
@@ -84,7 +83,7 @@ int play_loop(S state, const PlayConfig& cfg, std::istream& in, std::ostream& ou
 }  // namespace
 
 Command add_play_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("play", "Play a game in the terminal against the engine");
+  CLI::App* app = add_subcommand(parent, "play", "Play a game in the terminal against the engine");
   auto cfg = std::make_shared<PlayConfig>();
   auto options = std::make_shared<Options>(*app);
   add_game_options(*options, cfg->game, {"tictactoe", "nim", "go", "gomoku", "stratego"});

@@ -1,6 +1,5 @@
 #include "cli/report.h"
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -210,7 +209,7 @@ std::string write_report(const ReportConfig& c) {
     throw selfplay::StoreError(c.db + ": a run of '" + run->game + " " + run->rules +
                                "', which this build cannot replay");
   try {
-    return with_game(
+    return with_game<ZeroGames>(
         *choice, [&](const auto& start) -> std::string { return report(*store, *run, c, start); });
   } catch (const ConfigError& e) {
     throw selfplay::StoreError(c.db + ": " + e.what());
@@ -218,8 +217,8 @@ std::string write_report(const ReportConfig& c) {
 }
 
 Command add_report_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "report", "A run's report: losses, gating, strength per generation (Markdown + SVG)");
+  CLI::App* app = add_subcommand(
+      parent, "report", "A run's report: losses, gating, strength per generation (Markdown + SVG)");
   auto cfg = std::make_shared<ReportConfig>();
   auto opts = std::make_shared<Options>(*app);
   opts->add("db", &cfg->db, "The run's SQLite store");

@@ -3,7 +3,6 @@
 // stdout, the curves as CSV and an SVG chart in the output folder.
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -89,12 +88,12 @@ int run_rl(const RlRunConfig& cfg) {
 
 Command add_rl_command(CLI::App& parent) {
   CLI::App* app =
-      parent.add_subcommand("rl", "Reinforcement-learning experiments against published results");
-  app->require_subcommand(1);
-  CLI::App* list = app->add_subcommand("list", "The experiments");
-  CLI::App* run = app->add_subcommand("run", "Run one experiment: table, CSV and SVG chart");
+      add_subcommand(parent, "rl", "Reinforcement-learning experiments against published results");
+  require_subcommands(*app, 1, 1);
+  CLI::App* list = add_subcommand(*app, "list", "The experiments");
+  CLI::App* run = add_subcommand(*app, "run", "Run one experiment: table, CSV and SVG chart");
   auto cfg = std::make_shared<RlRunConfig>();
-  run->add_option("experiment", cfg->name, "Experiment name (see list)")->required();
+  add_positional(*run, "experiment", &cfg->name, "Experiment name (see list)");
   auto options = std::make_shared<Options>(*run);
   options->add("seed", &cfg->seed, "Seed (run r uses seed + r)", 0,
                std::numeric_limits<std::int64_t>::max());
@@ -104,7 +103,7 @@ Command add_rl_command(CLI::App& parent) {
                256);
   options->add("out", &cfg->out, "Folder for the CSV and the chart");
   return {app, [=] {
-            if (list->parsed()) {
+            if (was_given(*list)) {
               for (const rl::Experiment& e : rl::experiments())
                 std::printf("%-22s %s\n", e.name.c_str(), e.description.c_str());
               return 0;

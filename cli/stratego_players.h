@@ -11,7 +11,6 @@
 
 #include "cli/options.h"
 #include "cli/players.h"
-#include "cli/zero_player.h"
 #include "core/random_argmax.h"
 #include "engine/ismcts.h"
 #include "games/stratego/state.h"
@@ -159,35 +158,5 @@ class StrategoPlayer final : public Player<stratego::State> {
  private:
   std::unique_ptr<StrategoBot> bot_;
 };
-
-// The player an engine setting names, for any game: Stratego gets its bots
-// (where "uct" means ISMCTS, the UCT of hidden information), the others
-// their perfect-information engines.
-template <Game S>
-std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& example) {
-  if constexpr (std::is_same_v<S, stratego::State>) {
-    if (e.engine == "zero" || e.engine == "alphago")
-      throw ConfigError("engine " + e.engine + " does not play Stratego");
-    StrategoBotSettings s;
-    s.kind = e.engine;
-    s.playouts = e.playouts > 0 ? e.playouts : 1000;
-    s.seed = static_cast<std::uint64_t>(e.seed);
-    s.c_uct = e.c_uct;
-    return std::make_unique<StrategoPlayer>(s);
-  } else {
-    if (e.engine == "zero") return std::make_unique<ZeroPlayer<S>>(e, example);
-    if (e.engine == "alphago") {
-      // The AlphaGo pipeline (its rollout features, its nets) is Go's.
-      if constexpr (std::is_same_v<S, go::State>) {
-        return std::make_unique<AlphaGoPlayer<S>>(e, example);
-      } else {
-        throw ConfigError("engine alphago plays Go only");
-      }
-    }
-    if (e.engine != "uct" && e.engine != "random")
-      throw ConfigError("engine '" + e.engine + "' plays Stratego only");
-    return make_player<S>(e);
-  }
-}
 
 }  // namespace arbor::cli

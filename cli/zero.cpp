@@ -6,7 +6,6 @@
 // Each reads what it needs from the store, so any of them can be stopped
 // and started again: the run carries on from what was committed.
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -252,7 +251,7 @@ int loop(selfplay::Store& store, const ZeroConfig& c, const S& start) {
 }
 
 Command make(CLI::App& parent, const char* name, const char* help, int phases) {
-  CLI::App* app = parent.add_subcommand(name, help);
+  CLI::App* app = add_subcommand(parent, name, help);
   auto cfg = std::make_shared<ZeroConfig>();
   auto opts = std::make_shared<Options>(*app);
   add_common(*opts, *cfg);
@@ -270,9 +269,9 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
             opts->resolve();
             if (opts->print_config_requested())
               return std::fputs(opts->to_toml().c_str(), stdout), 0;
-            return run_reporting_errors(app->get_name(), [&] {
+            return run_reporting_errors(name_of(*app), [&] {
               auto store = open_run(*cfg);
-              return with_game(cfg->game, [&](const auto& start) {
+              return with_game<ZeroGames>(cfg->game, [&](const auto& start) {
                 if (phases == 1) return selfplay_phase(*store, *cfg, start);
                 if (phases == 2) return train_phase(*store, *cfg, start);
                 if (phases == 4) return gate_phase(*store, *cfg, start);

@@ -21,6 +21,9 @@
 
 namespace arbor::cli {
 
+// The games of the Zero cycle (a net over planes, self-play, a run's store).
+using ZeroGames = Games<tictactoe::State, go::State, gomoku::State>;
+
 template <Game S>
 std::string tag_of(const S& s) {
   const PlaneShape p = s.plane_shape();

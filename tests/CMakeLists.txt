@@ -8,7 +8,8 @@ include(GoogleTest)
 function(arbor_test name)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "SLOW" "" "")
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE arbor_test_support GTest::gtest GTest::gtest_main)
+  target_precompile_headers(${name} REUSE_FROM arbor_test_support)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   set(cost 1)
   if(ARG_SLOW)
@@ -16,6 +17,14 @@ function(arbor_test name)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${cost})
 endfunction()
+
+# What several suites share, compiled once. It also holds GoogleTest's
+# precompiled header, which every suite reuses: parsing the header is up to
+# a third of a small suite's compile time.
+add_library(arbor_test_support STATIC support/process.cpp)
+target_include_directories(arbor_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arbor_test_support PRIVATE GTest::gtest)
+target_precompile_headers(arbor_test_support PRIVATE <gtest/gtest.h>)
 
 add_subdirectory(core)
 add_subdirectory(games)

@@ -258,8 +258,11 @@ TEST(Cli, GtpKeepsPlayingAfterTwoPasses) {
                   "1 genmove b\nplay w pass\nplay b pass\nplay w pass\n2 genmove b\nplay w D4\n"
                   "3 genmove b\nplay w pass\n4 genmove b\nplay w pass\n5 genmove b\nquit\n");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  for (int id = 1; id <= 5; ++id)
-    EXPECT_NE(r.out.find("=" + std::to_string(id) + " "), std::string::npos) << id << "\n" << r.out;
+  for (int id = 1; id <= 5; ++id) {
+    // Appending (not "=" + ...): GCC 12 warns falsely on operator+ here.
+    const std::string reply = std::string("=").append(std::to_string(id)).append(" ");
+    EXPECT_NE(r.out.find(reply), std::string::npos) << id << "\n" << r.out;
+  }
 }
 
 TEST(Cli, EndOfInputEndsTheGameCleanly) {

@@ -1,6 +1,6 @@
-arbor_test(gtp_sgf_test sgf_test.cpp ../support/process.cpp)
+arbor_test(gtp_sgf_test sgf_test.cpp)
 target_link_libraries(gtp_sgf_test PRIVATE arbor_gtp)
-arbor_test(gtp_engine_test gtp_test.cpp ../support/process.cpp)
+arbor_test(gtp_engine_test gtp_test.cpp)
 target_link_libraries(gtp_engine_test PRIVATE arbor_gtp)
 target_compile_definitions(gtp_engine_test PRIVATE ARBOR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 arbor_test(gtp_gomocup_test gomocup_test.cpp)

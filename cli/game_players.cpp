@@ -1,0 +1,46 @@
+#include "cli/game_players.h"
+
+#include "cli/stratego_players.h"
+#include "cli/zero_player.h"
+
+namespace arbor::cli {
+
+template <Game S>
+std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& example) {
+  if constexpr (std::is_same_v<S, stratego::State>) {
+    if (e.engine == "zero" || e.engine == "alphago")
+      throw ConfigError("engine " + e.engine + " does not play Stratego");
+    StrategoBotSettings s;
+    s.kind = e.engine;
+    s.playouts = e.playouts > 0 ? e.playouts : 1000;
+    s.seed = static_cast<std::uint64_t>(e.seed);
+    s.c_uct = e.c_uct;
+    return std::make_unique<StrategoPlayer>(s);
+  } else {
+    if (e.engine == "zero") return std::make_unique<ZeroPlayer<S>>(e, example);
+    if (e.engine == "alphago") {
+      // The AlphaGo pipeline (its rollout features, its nets) is Go's.
+      if constexpr (std::is_same_v<S, go::State>) {
+        return std::make_unique<AlphaGoPlayer<S>>(e, example);
+      } else {
+        throw ConfigError("engine alphago plays Go only");
+      }
+    }
+    if (e.engine != "uct" && e.engine != "random")
+      throw ConfigError("engine '" + e.engine + "' plays Stratego only");
+    return make_player<S>(e);
+  }
+}
+
+template std::unique_ptr<Player<tictactoe::State>> make_game_player(const EngineSettings&,
+                                                                    const tictactoe::State&);
+template std::unique_ptr<Player<nim::State>> make_game_player(const EngineSettings&,
+                                                              const nim::State&);
+template std::unique_ptr<Player<go::State>> make_game_player(const EngineSettings&,
+                                                             const go::State&);
+template std::unique_ptr<Player<gomoku::State>> make_game_player(const EngineSettings&,
+                                                                 const gomoku::State&);
+template std::unique_ptr<Player<stratego::State>> make_game_player(const EngineSettings&,
+                                                                   const stratego::State&);
+
+}  // namespace arbor::cli

@@ -17,6 +17,7 @@
 #include "cli/match_stats.h"
 #include "cli/options.h"
 #include "cli/zero_run.h"
+#include "engine/rollout.h"
 #include "games/go/move_features.h"
 #include "gtp/gtp_client.h"
 #include "gtp/sgf.h"
@@ -59,6 +60,8 @@ struct ExpertConfig {
   int save_every = 0;  // 0: once, at the end
   int eval_games = 100;
   std::string baseline = "mean";
+  // value-train
+  int rollouts = 32;  // per held-out position, for the rollout-only estimate
 };
 
 GameChoice go_of(const ExpertConfig& c) { return GameChoice{"go", c.size}; }
@@ -724,9 +727,26 @@ int value_games(selfplay::Store& store, const ExpertConfig& c) {
   return 0;
 }
 
+// The store's newest fast rollout policy that loads for this board, or
+// nullopt (a damaged file is skipped with a warning).
+std::optional<nn::LinearPolicy> newest_rollout_policy(selfplay::Store& store,
+                                                      const go::State& start) {
+  const auto rows = store.models("rollout");
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
+    try {
+      return nn::LinearPolicy::load(it->path, rollout_tag_of(start));
+    } catch (const nn::NnError& e) {
+      std::fprintf(stderr, "arbor: warning: rollout generation %d is unusable: %s\n",
+                   it->generation, e.what());
+    }
+  }
+  return std::nullopt;
+}
+
 // AlphaGo's value net: z regressed on the value positions (the policy loss
 // off), its held-out mean squared error against predicting the training
-// positions' mean z for every position.
+// positions' mean z for every position and against the mean result of
+// rollouts from each position (AlphaGo's comparison).
 int value_train(selfplay::Store& store, const ExpertConfig& c) {
   const go::State start = start_of(c);
   const std::string role = "value";
@@ -789,13 +809,31 @@ int value_train(selfplay::Store& store, const ExpertConfig& c) {
   std::ostringstream metrics;
   metrics << "mse=" << acc.value_mse << " mean_mse=" << mean_mse << " held_out=" << held_out.size()
           << " train_positions=" << train_samples.size();
+  std::string against_rollouts;
+  if (c.rollouts > 0 && !held_out.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::optional<nn::LinearPolicy> policy = newest_rollout_policy(store, start);
+    const auto seed = static_cast<std::uint64_t>(c.seed);
+    const double mse =
+        policy ? selfplay::rollout_value_mse(
+                     start, held_out, PolicyRollout<nn::LinearPolicy>{&*policy}, c.rollouts, seed)
+               : selfplay::rollout_value_mse(start, held_out, RandomRollout{}, c.rollouts, seed);
+    metrics << " rollout_mse=" << mse << " rollouts=" << c.rollouts;
+    char text[200];
+    std::snprintf(
+        text, sizeof text, ", %.4f for the mean of %d rollouts %s (%.1f s)", mse, c.rollouts,
+        policy ? "of the fast rollout policy" : "of uniform random play (no rollout policy yet)",
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    against_rollouts = text;
+  }
   const std::string path = write_model(store, *net, &opt, next_generation(store, role), c.db, start,
                                        false, metrics.str(), logs, role)
                                .path;
   std::printf(
-      "value-train: %s; held-out MSE %.4f against %.4f for the training mean (%.3f) over %zu "
+      "value-train: %s; held-out MSE %.4f against %.4f for the training mean (%.3f)%s, over %zu "
       "positions (%zu trained on)\n",
-      path.c_str(), acc.value_mse, mean_mse, mean, held_out.size(), train_samples.size());
+      path.c_str(), acc.value_mse, mean_mse, mean, against_rollouts.c_str(), held_out.size(),
+      train_samples.size());
   return 0;
 }
 
@@ -858,6 +896,11 @@ Command make(CLI::App& parent, const char* name, const char* help, Step step) {
            "Held-out accuracy every this many steps (0: at the end)", 0, 100'000'000);
     o->add("eval-positions", &cfg->eval_positions, "Held-out positions evaluated (0: all)", 0,
            100'000'000);
+    if (step == Step::kValueTrain)
+      o->add("rollouts", &cfg->rollouts,
+             "Rollouts of the fast rollout policy per held-out position, for the rollout-only "
+             "estimate the value net is set against (0: none)",
+             0, 1'000'000);
   }
   return {app, [=] {
             o->resolve();

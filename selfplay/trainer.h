@@ -173,4 +173,27 @@ PolicyAccuracy policy_accuracy(const S& start, const std::vector<StoredSample>& 
   return out;
 }
 
+// The mean squared error, over `samples`, of the value that rollouts alone
+// estimate: the mean result, for the player to move, of `rollouts` playouts
+// from each position (`rollout(state, rng)` returns the final Returns).
+// AlphaGo set its value net against this estimate by the fast rollout
+// policy. Rollouts are seeded one position at a time, so the figure does
+// not depend on the order of the samples.
+template <Game S, class Rollout>
+double rollout_value_mse(const S& start, const std::vector<StoredSample>& samples,
+                         const Rollout& rollout, int rollouts, std::uint64_t seed) {
+  if (samples.empty() || rollouts <= 0) return 0.0;
+  double mse = 0;
+  for (const StoredSample& sample : samples) {
+    const S s = replay(start, sample.moves);
+    const auto mover = static_cast<std::size_t>(s.to_move());
+    Rng rng(seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(sample.id));
+    double sum = 0;
+    for (int k = 0; k < rollouts; ++k) sum += rollout(s, rng)[mover];
+    const double err = sum / rollouts - static_cast<double>(sample.z);
+    mse += err * err;
+  }
+  return mse / static_cast<double>(samples.size());
+}
+
 }  // namespace arbor::selfplay

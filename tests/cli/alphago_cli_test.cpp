@@ -160,6 +160,13 @@ TEST(AlphaGoCli, ExpertGamesImportSgfAndTheSlPolicy) {
   if (kBudget.figures) {
     EXPECT_LT(std::stod(m[1]), std::stod(m[2])) << vt.out;
   }
+  // The rollout-only estimate, by the rollout policy the store holds: a
+  // mean squared error of results in [-1, 1] lies in [0, 4].
+  ASSERT_TRUE(std::regex_search(
+      vt.out, m, std::regex(R"(([0-9.]+) for the mean of 32 rollouts of the fast rollout policy)")))
+      << vt.out;
+  EXPECT_GE(std::stod(m[1]), 0.0);
+  EXPECT_LE(std::stod(m[1]), 4.0);
 
   auto store = selfplay::open_store(db, false);
   EXPECT_EQ(store->models("rl-policy").size(), kBudget.figures ? 2u : 1u);

@@ -1,14 +1,17 @@
 // `arbor gomocup` (also run as `pbrain-arbor`): the Gomocup brain, with UCT
-// and the threat-aware rollouts choosing the moves, the tree kept between
-// moves, and the manager's time and memory limits obeyed.
+// and the threat-aware rollouts choosing the moves (or a trained net's
+// PUCT, --engine zero), the tree kept between moves, and the manager's time
+// and memory limits obeyed.
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "arbor_version.h"
 #include "cli/command.h"
 #include "cli/engine_options.h"
 #include "cli/players.h"
+#include "cli/zero_player.h"
 #include "engine/mcts.h"
 #include "gtp/gomocup.h"
 
@@ -76,12 +79,57 @@ class UctBrainEngine {
   std::size_t cap_ = 0;
 };
 
+// Arbor-Zero as the brain: PUCT with a trained gomoku net, which plays
+// the board it was trained on only (another START gets ERROR from the
+// net's check, and the brain goes on).
+class ZeroBrainEngine {
+ public:
+  explicit ZeroBrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
+
+  Action choose(const gomoku::State& state, const gomocup::MoveBudget& budget) {
+    if (!player_ || !(rules_ == state.rules())) {
+      player_.reset();
+      player_ = std::make_unique<ZeroPlayer<gomoku::State>>(cfg_.engine, state);
+      rules_ = state.rules();
+      last_.reset();
+    }
+    // The opponent's reply since our last move keeps the tree.
+    if (last_ && state.history().size() == last_->history().size() + 1) {
+      const Action reply = state.history().back();
+      if (last_->is_legal(reply)) player_->observe(*last_, reply);
+    }
+    const double seconds =
+        cfg_.engine.seconds > 0 ? std::min(cfg_.engine.seconds, budget.seconds) : budget.seconds;
+    const Action a = player_->choose(state, seconds);
+    player_->observe(state, a);
+    last_ = state;
+    last_->apply(a);
+    return a;
+  }
+
+ private:
+  GomocupConfig cfg_;
+  std::unique_ptr<ZeroPlayer<gomoku::State>> player_;
+  gomoku::Rules rules_;
+  std::optional<gomoku::State> last_;
+};
+
 }  // namespace
 
 int run_gomocup(const GomocupConfig& cfg, std::istream& in, std::ostream& out) {
-  auto engine = std::make_shared<UctBrainEngine>(cfg);
-  gomocup::Brain brain([engine](const gomoku::State& s,
-                                const gomocup::MoveBudget& b) { return engine->choose(s, b); },
+  gomocup::ChooseMove choose;
+  if (cfg.engine.engine == "zero") {
+    auto engine = std::make_shared<ZeroBrainEngine>(cfg);
+    choose = [engine](const gomoku::State& s, const gomocup::MoveBudget& b) {
+      return engine->choose(s, b);
+    };
+  } else {
+    auto engine = std::make_shared<UctBrainEngine>(cfg);
+    choose = [engine](const gomoku::State& s, const gomocup::MoveBudget& b) {
+      return engine->choose(s, b);
+    };
+  }
+  gomocup::Brain brain(std::move(choose),
                        gomocup::About{"Arbor", ARBOR_VERSION, "the Arbor developers", ""});
   std::string line;
   while (!brain.ended() && std::getline(in, line)) {
@@ -102,6 +150,20 @@ Command add_gomocup_command(CLI::App& parent) {
             if (options->print_config_requested()) {
               std::cout << options->to_toml();
               return 0;
+            }
+            const std::string& e = cfg->engine.engine;
+            if (e != "uct" && e != "random" && e != "zero")
+              throw ConfigError("engine: the gomoku brain plays uct, random or zero, not " + e);
+            if (e == "zero") {
+              if (cfg->engine.model.empty())
+                throw ConfigError("model: --engine zero needs a weight file (--model)");
+              // A missing or damaged file stops the brain now; which board
+              // the net plays is checked at START.
+              try {
+                nn::load_net(cfg->engine.model);
+              } catch (const nn::NnError& err) {
+                throw ConfigError(std::string("model: ") + err.what());
+              }
             }
             std::ios::sync_with_stdio(false);
             return run_gomocup(*cfg, std::cin, std::cout);

@@ -52,11 +52,15 @@ class LoadedNetForSearch {
 template <Game S, class E>
 class PuctPlayer : public Player<S> {
  public:
-  Action choose(const S& state) override {
+  Action choose(const S& state) override { return choose(state, settings_.seconds); }
+
+  // The move within a time budget of the caller's (a protocol's clock) as
+  // well as the settings' own playout limit; 0 seconds: no time limit.
+  Action choose(const S& state, double seconds) {
     if (!synced_ || !(mcts_->root_state().hash() == state.hash())) mcts_->set_root(state);
     SearchLimits limits;
     limits.playouts = settings_.playouts;
-    limits.seconds = settings_.seconds;
+    limits.seconds = seconds;
     last_ = mcts_->search(limits);
     synced_ = true;
     return last_.best_action();

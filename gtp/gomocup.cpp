@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <exception>
 #include <set>
 
 namespace arbor::gomocup {
@@ -103,7 +104,17 @@ std::vector<std::string> Brain::think(std::vector<std::string> out) {
     out.push_back("ERROR the game is over");
     return out;
   }
-  const Action a = engine_(*state_, budget());
+  Action a = kNoAction;
+  try {
+    a = engine_(*state_, budget());
+  } catch (const std::exception& e) {
+    // An engine that cannot play this game (a net for another board) is
+    // reported; the brain and its game stay as they were.
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');  // a reply is one line
+    out.push_back("ERROR " + message);
+    return out;
+  }
   if (!state_->is_legal(a)) {
     out.push_back("ERROR the engine chose an illegal move");
     return out;

@@ -2,6 +2,9 @@
 // (and the same binary named pbrain-arbor) through a whole managed game,
 // and `arbor match --game gomoku` between two brains.
 #include <gtest/gtest.h>
+#include <regex>
+#include <sstream>
+#include <vector>
 
 #include <chrono>
 #include <filesystem>
@@ -126,6 +129,32 @@ TEST(GomokuCli, ZeroLoopRunsOnGomoku) {
   const auto none = testing::run_process({ARBOR_BINARY, "duel", "--game", "gomoku", "--a-engine",
                                           "zero", "--a-model", dir.file("missing.arbnn")});
   EXPECT_EQ(none.exit_code, 2);
+
+  // The same net as the Gomocup brain: a START on another board gets ERROR
+  // and the brain plays on; a missing file stops it before it starts.
+  const auto brain = testing::run_process(
+      {ARBOR_BINARY, "gomocup", "--engine", "zero", "--model", model, "--playouts", "20"},
+      "START 6\nBEGIN\nTURN 0,0\nSTART 7\nBEGIN\nSTART 6\nBEGIN\nEND\n");
+  EXPECT_EQ(brain.exit_code, 0) << brain.err;
+  const std::regex move(R"(^[0-5],[0-5]$)");
+  std::vector<std::string> lines;
+  std::istringstream replies(brain.out);
+  for (std::string line; std::getline(replies, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 7u) << brain.out;
+  EXPECT_EQ(lines[0], "OK");
+  EXPECT_TRUE(std::regex_match(lines[1], move)) << lines[1];
+  EXPECT_TRUE(std::regex_match(lines[2], move)) << lines[2];
+  EXPECT_NE(lines[2], "0,0");
+  EXPECT_EQ(lines[3], "OK");
+  EXPECT_EQ(lines[4].rfind("ERROR model: ", 0), 0u) << lines[4];
+  EXPECT_NE(lines[4].find("trained for 'gomoku 4x6x6 36'"), std::string::npos) << lines[4];
+  EXPECT_EQ(lines[5], "OK");
+  EXPECT_TRUE(std::regex_match(lines[6], move)) << lines[6];
+  const auto no_file = testing::run_process(
+      {ARBOR_BINARY, "gomocup", "--engine", "zero", "--model", dir.file("missing.arbnn")},
+      "START 6\n");
+  EXPECT_EQ(no_file.exit_code, 2);
+  EXPECT_NE(no_file.err.find("missing.arbnn"), std::string::npos) << no_file.err;
 }
 
 }  // namespace

@@ -40,6 +40,8 @@ struct ZeroConfig {
   int visits = 100;
   int temperature_moves = 8;
   double fast_share = 0.0;
+  double resign_value = -0.95;       // the threshold, or where its calibration starts
+  double false_resign_share = 0.05;  // 0: the threshold stays as given
   // training
   int steps = 100;
   int batch = 128;
@@ -70,6 +72,14 @@ void add_selfplay(Options& o, ZeroConfig& c) {
   o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
   o.add("temperature-moves", &c.temperature_moves, "Plies sampled at temperature 1", 0, 1000);
   o.add("fast-share", &c.fast_share, "Share of moves searched fast and not stored (playout cap)",
+        0.0, 1.0);
+  o.add("resign-value", &c.resign_value,
+        "Resign below this root value (-1: never); with --false-resign-share, until the "
+        "no-resign games calibrate it",
+        -1.0, 0.0);
+  o.add("false-resign-share", &c.false_resign_share,
+        "Calibrate the resign threshold so that at most this share of the no-resign games would "
+        "have resigned wrongly (0: keep --resign-value)",
         0.0, 1.0);
 }
 void add_train(Options& o, ZeroConfig& c) {
@@ -128,6 +138,22 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
   sc.visits = c.visits;
   sc.temperature_moves = c.temperature_moves;
   sc.fast_share = c.fast_share;
+  sc.resign_value = static_cast<float>(c.resign_value);
+  if (c.false_resign_share > 0) {
+    // AlphaGo Zero kept false resigns under 5% this way. The newest games
+    // follow the net as it changes; fewer than kMinGames say too little.
+    constexpr int kGames = 200, kMinGames = 20;
+    const auto traces = store.no_resign_traces(kGames);
+    if (static_cast<int>(traces.size()) >= kMinGames) {
+      sc.resign_value = selfplay::calibrated_resign_value(traces, c.false_resign_share);
+      std::printf("selfplay: resign threshold %.2f, calibrated on the %zu newest no-resign games\n",
+                  sc.resign_value, traces.size());
+    } else {
+      std::printf(
+          "selfplay: resign threshold %.2f until %d no-resign games calibrate it (%zu so far)\n",
+          sc.resign_value, kMinGames, traces.size());
+    }
+  }
   // Seeds continue from the games already stored, so a restarted worker
   // plays new games rather than repeating old ones.
   const auto seed = static_cast<std::uint64_t>(c.seed) * 1'000'003 +

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -38,7 +39,7 @@ struct SelfplayConfig {
 struct PlayedGame {
   GameRecord record;
   bool resigned = false;
-  bool would_have_resigned_wrongly = false;  // a no-resign game the resigner then won
+  bool would_have_resigned_wrongly = false;  // a no-resign game the resigner did not lose
   bool no_resign = false;
 };
 
@@ -59,6 +60,7 @@ PlayedGame play_game(const S& start, const SelfplayConfig& cfg, const Eval& eval
   PlayedGame out;
   out.record.seed = seed;
   out.no_resign = rng.uniform_double() < cfg.no_resign_share;
+  out.record.no_resign = out.no_resign;
   S state = start;
   mcts.set_root(state);
   const auto t0 = std::chrono::steady_clock::now();
@@ -112,10 +114,41 @@ PlayedGame play_game(const S& start, const SelfplayConfig& cfg, const Eval& eval
     r = state.returns();
   }  // else the ply cap: a draw
   out.record.result = r[0];
-  out.would_have_resigned_wrongly = resign_candidate >= 0 && r[resign_candidate] > 0;
+  out.would_have_resigned_wrongly = resign_candidate >= 0 && r[resign_candidate] >= 0;
   for (SampleRecord& s : out.record.samples) s.z = r[s.to_move];
   out.record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+// The share of these no-resign games that the threshold would have
+// resigned wrongly: the first player whose root value fell below it went on
+// not to lose.
+inline double false_resign_share(const std::vector<ResignTrace>& games, float threshold) {
+  if (games.empty()) return 0.0;
+  int wrong = 0;
+  for (const ResignTrace& g : games) {
+    for (const auto& [player, value] : g.values) {
+      if (value < threshold) {
+        const float outcome = player == 0 ? g.result : -g.result;
+        wrong += outcome >= 0;
+        break;
+      }
+    }
+  }
+  return static_cast<double>(wrong) / static_cast<double>(games.size());
+}
+
+// AlphaGo Zero's calibration: the highest threshold, on a grid of 0.01 from
+// `lowest` to `highest`, that would have resigned wrongly in at most
+// `max_share` of the games; `lowest` when none does.
+inline float calibrated_resign_value(const std::vector<ResignTrace>& games, double max_share,
+                                     float lowest = -1.0f, float highest = -0.5f) {
+  const int steps = static_cast<int>(std::lround((highest - lowest) / 0.01f));
+  for (int k = steps; k > 0; --k) {
+    const float t = lowest + 0.01f * static_cast<float>(k);
+    if (false_resign_share(games, t) <= max_share) return t;
+  }
+  return lowest;
 }
 
 struct WorkerReport {

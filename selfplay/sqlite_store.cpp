@@ -76,6 +76,9 @@ const char* const kSchema[] = {
          SELECT id, 'zero', generation, path, sha256, created, metrics, promoted FROM models;
        DROP TABLE models;
        ALTER TABLE models_v2 RENAME TO models;)",
+    // version 3: which self-play games were played out without resigning
+    // (the resign threshold is calibrated on them).
+    R"(ALTER TABLE games ADD COLUMN no_resign INTEGER NOT NULL DEFAULT 0;)",
 };
 
 class SqliteStore final : public Store {
@@ -104,8 +107,8 @@ class SqliteStore final : public Store {
     db_.write([&] {
       Statement game(db_.handle(),
                      "INSERT INTO games (model, seed, worker, result, length, moves, seconds, "
-                     "samples, created, source) "
-                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                     "samples, created, source, no_resign) "
+                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
       game.bind(1, g.model)
           .bind(2, static_cast<std::int64_t>(g.seed))
           .bind(3, g.worker)
@@ -116,6 +119,7 @@ class SqliteStore final : public Store {
           .bind(8, static_cast<std::int64_t>(g.samples.size()))
           .bind(9, now_utc())
           .bind(10, g.source)
+          .bind(11, static_cast<std::int64_t>(g.no_resign ? 1 : 0))
           .step();
       id = sqlite3_last_insert_rowid(db_.handle());
       Statement sample(db_.handle(),
@@ -149,6 +153,32 @@ class SqliteStore final : public Store {
     Statement st(db_.handle(), "SELECT count(*) FROM games WHERE source = ?");
     st.bind(1, source);
     return st.step() ? st.integer(0) : 0;
+  }
+
+  std::vector<ResignTrace> no_resign_traces(int limit) override {
+    std::lock_guard lock(mutex_);
+    std::vector<ResignTrace> out;
+    std::vector<std::int64_t> ids;
+    {
+      Statement games(db_.handle(),
+                      "SELECT id, result FROM games WHERE source = ? AND no_resign = 1 ORDER BY id "
+                      "DESC LIMIT ?");
+      games.bind(1, std::string(kSelfplaySource)).bind(2, static_cast<std::int64_t>(limit));
+      while (games.step()) {
+        ids.push_back(games.integer(0));
+        out.push_back({static_cast<float>(games.real(1)), {}});
+      }
+    }
+    Statement values(db_.handle(),
+                     "SELECT to_move, root_value FROM samples WHERE game = ? ORDER BY ply");
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      values.reset();
+      values.bind(1, ids[i]);
+      while (values.step())
+        out[i].values.emplace_back(static_cast<int>(values.integer(0)),
+                                   static_cast<float>(values.real(1)));
+    }
+    return out;
   }
 
   bool has_game(const std::string& source, const std::vector<int>& moves) override {

@@ -19,7 +19,7 @@
 
 namespace arbor::selfplay {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 // Where a game came from: Zero self-play, an expert engine (AlphaGo's
 // supervised data), an imported SGF collection, or another pipeline's
@@ -57,6 +57,14 @@ struct GameRecord {
   double seconds = 0;
   std::vector<SampleRecord> samples;
   std::string source = kSelfplaySource;
+  bool no_resign = false;  // a self-play game played out to measure false resigns
+};
+
+// A no-resign game as the resign calibration sees it: its result and the
+// root value of every stored move for the player to move, in ply order.
+struct ResignTrace {
+  float result = 0;                           // for the first player
+  std::vector<std::pair<int, float>> values;  // (player to move, root value for that player)
 };
 
 // A sample read back for training: the game's moves up to the sample's ply
@@ -113,6 +121,8 @@ class Store {
   virtual bool has_game(const std::string& source, const std::vector<int>& moves) = 0;
   virtual std::vector<std::int64_t> sample_ids(const std::string& source, Split split) = 0;
   virtual std::vector<StoredSample> samples_by_id(const std::vector<std::int64_t>& ids) = 0;
+  // The newest `limit` self-play games played without resigning.
+  virtual std::vector<ResignTrace> no_resign_traces(int limit) = 0;
 
   // A new generation and the training log that produced it, in one
   // transaction: a trainer killed before the commit leaves neither.

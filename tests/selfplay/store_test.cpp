@@ -69,6 +69,35 @@ TEST(Store, WritesAndReadsBack) {
   }
 }
 
+TEST(Store, NoResignGamesReadBackNewestFirstWithTheirValues) {
+  testing::TempDir dir;
+  auto store = open_store(dir.file("run.sqlite"));
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    GameRecord g = synthetic_game(seed, "w0");
+    g.no_resign = seed % 2 == 0;
+    for (SampleRecord& s : g.samples) s.root_value = static_cast<float>(seed) + 0.01f * s.ply;
+    store->add_game(g);
+  }
+  GameRecord expert = synthetic_game(8, "gnugo");
+  expert.source = kExpertSource;
+  expert.no_resign = true;  // not self-play: never calibrates the threshold
+  store->add_game(expert);
+  const std::vector<ResignTrace> traces = store->no_resign_traces(2);
+  ASSERT_EQ(traces.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::uint64_t seed = i == 0 ? 6 : 4;  // newest first
+    const GameRecord want = synthetic_game(seed, "");
+    EXPECT_EQ(traces[i].result, want.result);
+    ASSERT_EQ(traces[i].values.size(), want.samples.size());
+    for (std::size_t ply = 0; ply < want.samples.size(); ++ply) {
+      EXPECT_EQ(traces[i].values[ply].first, want.samples[ply].to_move);
+      EXPECT_FLOAT_EQ(traces[i].values[ply].second,
+                      static_cast<float>(seed) + 0.01f * static_cast<float>(ply));
+    }
+  }
+  EXPECT_EQ(store->no_resign_traces(100).size(), 3u);
+}
+
 TEST(Store, ModelsTheirTrainingLogsAndGatesReadBack) {
   testing::TempDir dir;
   auto store = open_store(dir.file("run.sqlite"));
@@ -368,6 +397,8 @@ TEST(Store, MigratesTheFirstSchema) {
   EXPECT_EQ(store->best_model()->generation, 0);
   ASSERT_EQ(store->training_logs().size(), 1u);
   EXPECT_EQ(store->training_logs()[0].step, 10);
+  // Old games were not played out on purpose (the column came with schema 3).
+  EXPECT_TRUE(store->no_resign_traces(10).empty());
   // New rows go on after the old ones.
   store->add_model({0, 2, "gen-0002.arbnn", "ghi", "", false});
   EXPECT_EQ(store->latest_model()->generation, 2);

@@ -157,5 +157,21 @@ TEST(GomokuCli, ZeroLoopRunsOnGomoku) {
   EXPECT_NE(no_file.err.find("missing.arbnn"), std::string::npos) << no_file.err;
 }
 
+// The net shipped in models/ (tools/gomoku_9x9) loads, plays its board
+// and beats uniform random play even on a small search.
+TEST(GomokuCli, ShippedNetPlaysItsBoard) {
+  const std::string model = std::string(ARBOR_MODELS_DIR) + "/gomoku9-freestyle-zero.arbnn";
+  const auto duel =
+      testing::run_process({ARBOR_BINARY, "duel", "--game", "gomoku", "--size", "9", "--games", "4",
+                            "--a-engine", "zero", "--a-model", model, "--a-playouts", "50"});
+  ASSERT_EQ(duel.exit_code, 0) << duel.err;
+  EXPECT_NE(duel.out.find("a (zero) against b (random): 4.0 of 4"), std::string::npos) << duel.out;
+  const auto brain = testing::run_process(
+      {ARBOR_BINARY, "gomocup", "--engine", "zero", "--model", model, "--playouts", "50"},
+      "START 9\nBEGIN\nEND\n");
+  EXPECT_EQ(brain.exit_code, 0) << brain.err;
+  EXPECT_TRUE(std::regex_search(brain.out, std::regex(R"(^OK\n[0-8],[0-8]\n$)"))) << brain.out;
+}
+
 }  // namespace
 }  // namespace arbor

@@ -70,7 +70,8 @@ class Options {
 
 // The few CLI11 calls a subcommand makes besides its options. They live in
 // options.cpp so that CLI11's header, which costs 7 to 12 s of compile time
-// in every source that includes it, is compiled twice (here and main.cpp).
+// in every source that includes it, is compiled in two sources only
+// (options.cpp and main.cpp).
 CLI::App* add_subcommand(CLI::App& parent, const std::string& name, const std::string& help);
 // Between `min` and `max` of the app's own subcommands must be given.
 void require_subcommands(CLI::App& app, int min, int max);

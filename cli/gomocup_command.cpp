@@ -87,10 +87,14 @@ class ZeroBrainEngine {
   explicit ZeroBrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
 
   Action choose(const gomoku::State& state, const gomocup::MoveBudget& budget) {
-    if (!player_ || !(rules_ == state.rules())) {
+    const std::int64_t cap_mb = memory_cap_mb(budget);
+    if (!player_ || !(rules_ == state.rules()) || cap_mb != cap_mb_) {
       player_.reset();
-      player_ = std::make_unique<ZeroPlayer<gomoku::State>>(cfg_.engine, state);
+      EngineSettings e = cfg_.engine;
+      e.max_memory_mb = cap_mb;
+      player_ = std::make_unique<ZeroPlayer<gomoku::State>>(e, state);
       rules_ = state.rules();
+      cap_mb_ = cap_mb;
       last_.reset();
     }
     // The opponent's reply since our last move keeps the tree.
@@ -108,9 +112,19 @@ class ZeroBrainEngine {
   }
 
  private:
+  // As the UCT brain: half of the manager's limit, at most our own cap.
+  std::int64_t memory_cap_mb(const gomocup::MoveBudget& budget) const {
+    std::int64_t cap = cfg_.engine.max_memory_mb;
+    if (budget.max_memory > 0)
+      cap =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>(budget.max_memory / 2) >> 20, 8, cap);
+    return cap;
+  }
+
   GomocupConfig cfg_;
   std::unique_ptr<ZeroPlayer<gomoku::State>> player_;
   gomoku::Rules rules_;
+  std::int64_t cap_mb_ = 0;
   std::optional<gomoku::State> last_;
 };
 

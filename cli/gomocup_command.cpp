@@ -26,17 +26,22 @@ struct GomocupConfig {
   }
 };
 
+// The tree may take half of the manager's memory limit (the rest is the
+// process, the board copies and slack), and at most our own cap.
+std::size_t tree_memory_cap(const EngineSettings& e, const gomocup::MoveBudget& budget) {
+  std::size_t cap = static_cast<std::size_t>(e.max_memory_mb) << 20;
+  if (budget.max_memory > 0)
+    cap = std::clamp<std::size_t>(budget.max_memory / 2, std::size_t{8} << 20, cap);
+  return cap;
+}
+
 class UctBrainEngine {
  public:
   explicit UctBrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
 
   Action choose(const gomoku::State& state, const gomocup::MoveBudget& budget) {
     if (cfg_.engine.engine == "random") return random_.choose(state);
-    // The tree may take half of the manager's memory limit (the rest is
-    // the process, the board copies and slack), and at most our own cap.
-    std::size_t cap = static_cast<std::size_t>(cfg_.engine.max_memory_mb) << 20;
-    if (budget.max_memory > 0)
-      cap = std::clamp<std::size_t>(budget.max_memory / 2, std::size_t{8} << 20, cap);
+    const std::size_t cap = tree_memory_cap(cfg_.engine, budget);
     if (!mcts_ || cap != cap_ || !(mcts_->root_state().rules() == state.rules())) {
       SearchConfig sc = search_config_of(cfg_.engine);
       sc.max_memory = cap;
@@ -87,7 +92,7 @@ class ZeroBrainEngine {
   explicit ZeroBrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
 
   Action choose(const gomoku::State& state, const gomocup::MoveBudget& budget) {
-    const std::int64_t cap_mb = memory_cap_mb(budget);
+    const auto cap_mb = static_cast<std::int64_t>(tree_memory_cap(cfg_.engine, budget) >> 20);
     if (!player_ || !(rules_ == state.rules()) || cap_mb != cap_mb_) {
       player_.reset();
       EngineSettings e = cfg_.engine;
@@ -112,15 +117,6 @@ class ZeroBrainEngine {
   }
 
  private:
-  // As the UCT brain: half of the manager's limit, at most our own cap.
-  std::int64_t memory_cap_mb(const gomocup::MoveBudget& budget) const {
-    std::int64_t cap = cfg_.engine.max_memory_mb;
-    if (budget.max_memory > 0)
-      cap =
-          std::clamp<std::int64_t>(static_cast<std::int64_t>(budget.max_memory / 2) >> 20, 8, cap);
-    return cap;
-  }
-
   GomocupConfig cfg_;
   std::unique_ptr<ZeroPlayer<gomoku::State>> player_;
   gomoku::Rules rules_;
@@ -131,19 +127,13 @@ class ZeroBrainEngine {
 }  // namespace
 
 int run_gomocup(const GomocupConfig& cfg, std::istream& in, std::ostream& out) {
-  gomocup::ChooseMove choose;
-  if (cfg.engine.engine == "zero") {
-    auto engine = std::make_shared<ZeroBrainEngine>(cfg);
-    choose = [engine](const gomoku::State& s, const gomocup::MoveBudget& b) {
+  const auto chooser = [](auto engine) -> gomocup::ChooseMove {
+    return [engine](const gomoku::State& s, const gomocup::MoveBudget& b) {
       return engine->choose(s, b);
     };
-  } else {
-    auto engine = std::make_shared<UctBrainEngine>(cfg);
-    choose = [engine](const gomoku::State& s, const gomocup::MoveBudget& b) {
-      return engine->choose(s, b);
-    };
-  }
-  gomocup::Brain brain(std::move(choose),
+  };
+  gomocup::Brain brain(cfg.engine.engine == "zero" ? chooser(std::make_shared<ZeroBrainEngine>(cfg))
+                                                   : chooser(std::make_shared<UctBrainEngine>(cfg)),
                        gomocup::About{"Arbor", ARBOR_VERSION, "the Arbor developers", ""});
   std::string line;
   while (!brain.ended() && std::getline(in, line)) {

@@ -38,3 +38,9 @@ add_subdirectory(cli)
 # The tools/ scripts' own checks.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME Tools.TournamentEloSelftest COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/tournament --selftest)
+# A tiny ladder: the script runs every rung and reads every score line.
+add_test(NAME Tools.StrategoLadderReadsEveryRung
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stratego_ladder 4 30 uniform)
+set_tests_properties(Tools.StrategoLadderReadsEveryRung PROPERTIES
+  ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>"
+  PASS_REGULAR_EXPRESSION "b \\(random\\).*70%.*b \\(greedy\\).*70%.*b \\(pimc\\).*70%.*b \\(greedy\\).*for reference")

@@ -87,8 +87,8 @@ Command add_duel_command(CLI::App& parent) {
   add_engine_options(*options, cfg->b, "b-");
   return {app, [cfg, options] {
             options->resolve();
-            check_engine_settings(cfg->a, "a-");
-            check_engine_settings(cfg->b, "b-");
+            check_engine_settings(*options, cfg->a, "a-");
+            check_engine_settings(*options, cfg->b, "b-");
             if (options->print_config_requested()) {
               std::fputs(options->to_toml().c_str(), stdout);
               return 0;

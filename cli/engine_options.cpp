@@ -20,7 +20,9 @@ void add_engine_options(Options& options, EngineSettings& e, const std::string& 
   options.add(prefix + "playouts", &e.playouts, "Playouts per move (0: no limit)", 0, 100'000'000);
   options.add(prefix + "seconds", &e.seconds, "Seconds per move (0: no limit)", 0.0, 86400.0);
   options.add(prefix + "threads", &e.threads, "Search threads", 1, 256);
-  options.add(prefix + "c-uct", &e.c_uct, "UCB1 exploration constant", 0.0, 100.0);
+  options.add(prefix + "c-uct", &e.c_uct,
+              "UCB1 exploration constant (Stratego's pimc and ismcts: their own when not given)",
+              0.0, 100.0);
   options.add(prefix + "expand-visits", &e.expand_visits, "Visits before a leaf is expanded", 0,
               1 << 20);
   options.add(prefix + "max-memory-mb", &e.max_memory_mb, "Cap on the search tree, MiB", 1,
@@ -29,7 +31,8 @@ void add_engine_options(Options& options, EngineSettings& e, const std::string& 
               std::numeric_limits<std::int64_t>::max());
 }
 
-void check_engine_settings(const EngineSettings& e, const std::string& prefix) {
+void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix) {
+  e.c_uct_given = options.given(prefix + "c-uct");
   if (e.engine != "random" && e.playouts == 0 && e.seconds == 0.0)
     throw ConfigError(prefix + "playouts and " + prefix +
                       "seconds are both 0: the search would never stop");

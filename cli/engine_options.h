@@ -11,8 +11,9 @@ namespace arbor::cli {
 // Registers --{prefix}engine, --{prefix}playouts, ... for `e`.
 void add_engine_options(Options& options, EngineSettings& e, const std::string& prefix);
 
-// Checks what the ranges alone cannot. Throws ConfigError.
-void check_engine_settings(const EngineSettings& e, const std::string& prefix);
+// Checks what the ranges alone cannot (throws ConfigError), and notes
+// which settings the user gave. Call after options.resolve().
+void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix);
 
 // The game's result as a line of text ("B+12", "X wins", "draw").
 template <Game S>

@@ -207,7 +207,7 @@ Command add_gtp_command(CLI::App& parent) {
                "Playouts behind final_score/final_status_list", 1, 1'000'000);
   return {app, [cfg, options] {
             options->resolve();
-            check_engine_settings(cfg->engine, "");
+            check_engine_settings(*options, cfg->engine, "");
             if (options->print_config_requested()) {
               std::cout << options->to_toml();
               return 0;

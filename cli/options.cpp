@@ -86,6 +86,7 @@ void Options::load_file(const std::string& path) {
     known.insert(e.key);
     const toml::node* node = table.get(e.key);
     if (node == nullptr || e.option->count() > 0) continue;  // a flag beats the file
+    e.from_file = true;
     std::visit(
         [&](auto* field) {
           using T = std::remove_pointer_t<decltype(field)>;
@@ -140,6 +141,12 @@ void Options::check(const Entry& e) const {
         }
       },
       e.field);
+}
+
+bool Options::given(const std::string& key) const {
+  for (const Entry& e : entries_)
+    if (e.key == key) return e.from_file || e.option->count() > 0;
+  return false;
 }
 
 void Options::resolve() {

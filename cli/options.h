@@ -46,6 +46,8 @@ class Options {
   void resolve();
 
   bool print_config_requested() const { return print_config_; }
+  // Whether the flag or the config file set `key` (after resolve()).
+  bool given(const std::string& key) const;
   std::string to_toml() const;
 
  private:
@@ -57,6 +59,7 @@ class Options {
     double lo = 0, hi = 0;
     bool ranged = false;
     std::vector<std::string> choices;
+    bool from_file = false;
   };
   Entry& push(const std::string& key, Field field, CLI::Option* option);
   void load_file(const std::string& path);

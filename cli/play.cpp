@@ -91,7 +91,7 @@ Command add_play_command(CLI::App& parent) {
   add_engine_options(*options, cfg->engine, "");
   return {app, [cfg, options] {
             options->resolve();
-            check_engine_settings(cfg->engine, "");
+            check_engine_settings(*options, cfg->engine, "");
             if (options->print_config_requested()) {
               std::cout << options->to_toml();
               return 0;

@@ -15,6 +15,7 @@ struct EngineSettings {
   double seconds = 0.0;        // per move; 0: no time limit
   int threads = 1;
   double c_uct = 1.4142135623730951;
+  bool c_uct_given = false;  // set by the user: the Stratego bots otherwise keep their own
   int expand_visits = 1;
   std::int64_t max_memory_mb = 1024;
   std::int64_t seed = 1;

@@ -24,8 +24,10 @@ int positive_number(const std::string& spec, const std::string& key, const std::
 // KIND, KIND:PLAYOUTS, or KIND:key=value,key=value with the keys playouts,
 // deals (PIMC's determinizations), depth (playout plies before the
 // material value), rollout (captures or random) and c (UCB1's exploration).
-StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed) {
+StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
+                           stratego::State::Setups setups) {
   StrategoBotSettings s;
+  s.setups = setups;
   const auto colon = spec.find(':');
   s.kind = spec.substr(0, colon);
   s.playouts = playouts;
@@ -77,17 +79,17 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
 double run_stratego_match(const StrategoMatchConfig& cfg) {
   double a_points = 0;
   int wins = 0, losses = 0, draws = 0;
+  const auto setups =
+      cfg.guarded_setups ? stratego::State::Setups::kGuarded : stratego::State::Setups::kUniform;
   for (int g = 0; g < cfg.games; ++g) {
     // Games 2k and 2k + 1 share the armies; the bots trade sides.
     Rng setup(cfg.seed * 1'000'003 + static_cast<std::uint64_t>(g / 2));
-    stratego::State state =
-        stratego::State::random(setup, cfg.guarded_setups ? stratego::State::Setups::kGuarded
-                                                          : stratego::State::Setups::kUniform);
+    stratego::State state = stratego::State::random(setup, setups);
     const bool a_red = g % 2 == 0;
     auto a = make_stratego_bot(
-        bot_of(cfg.a, cfg.playouts, cfg.seed * 7 + static_cast<std::uint64_t>(g)));
+        bot_of(cfg.a, cfg.playouts, cfg.seed * 7 + static_cast<std::uint64_t>(g), setups));
     auto b = make_stratego_bot(
-        bot_of(cfg.b, cfg.playouts, cfg.seed * 11 + static_cast<std::uint64_t>(g)));
+        bot_of(cfg.b, cfg.playouts, cfg.seed * 11 + static_cast<std::uint64_t>(g), setups));
     StrategoBot* seat[2] = {a_red ? a.get() : b.get(), a_red ? b.get() : a.get()};
     while (!state.is_terminal()) {
       const Action m = seat[state.to_move()]->choose(state.observation(state.to_move()));

@@ -17,13 +17,20 @@
 
 namespace arbor::cli {
 
+// The searchers' exploration when none is given: SO-ISMCTS's is its best
+// against PIMC in 400-game matches (0.3-0.8 all beat sqrt 2 by 5-10 points).
+inline constexpr double kPimcExploration = 1.41421356, kIsmctsExploration = 0.4;
+
 struct StrategoBotSettings {
   std::string kind = "ismcts";
   int playouts = 1000;            // iterations of a search
   int determinizations = 8;       // PIMC
   int rollout_depth = 20;         // plies before the material value
   bool informed_rollouts = true;  // the game's capture-first playout moves, or uniform ones
-  double c_uct = 1.41421356;      // UCB1 exploration on values in [0, 1]
+  double c_uct = 0;               // UCB1 exploration on values in [0, 1]; 0: the bot's own
+  // How the game's setups are drawn, which both sides know: the searchers
+  // deal only armies such a setup can have placed.
+  stratego::State::Setups setups = stratego::State::Setups::kUniform;
   std::uint64_t seed = 1;
 };
 
@@ -106,9 +113,11 @@ class PimcStrategoBot final : public StrategoBot {
   Action choose(const stratego::Observation& obs) override {
     SearchConfig c;
     c.rule = SelectionRule::kUcb1;
-    c.c_uct = static_cast<float>(s_.c_uct);
+    c.c_uct = static_cast<float>(s_.c_uct > 0 ? s_.c_uct : kPimcExploration);
     c.max_memory = std::size_t{64} << 20;
-    const Deal<stratego::State> deal = [&obs](Rng& r) { return stratego::State::deal(obs, r); };
+    const Deal<stratego::State> deal = [&obs, this](Rng& r) {
+      return stratego::State::deal(obs, r, s_.setups);
+    };
     return pimc_search<stratego::State>(
         deal, s_.determinizations, s_.playouts, c,
         CutoffRolloutEvaluator<stratego::State>{s_.rollout_depth, s_.informed_rollouts}, rng_);
@@ -125,9 +134,11 @@ class IsmctsStrategoBot final : public StrategoBot {
       : s_(s),
         rng_(s.seed),
         search_(CutoffRolloutEvaluator<stratego::State>{s.rollout_depth, s.informed_rollouts},
-                s.c_uct) {}
+                s.c_uct > 0 ? s.c_uct : kIsmctsExploration) {}
   Action choose(const stratego::Observation& obs) override {
-    const Deal<stratego::State> deal = [&obs](Rng& r) { return stratego::State::deal(obs, r); };
+    const Deal<stratego::State> deal = [&obs, this](Rng& r) {
+      return stratego::State::deal(obs, r, s_.setups);
+    };
     return search_.search(deal, s_.playouts, rng_);
   }
 

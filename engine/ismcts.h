@@ -4,7 +4,8 @@
 //   - single-observer information-set MCTS (SO-ISMCTS; Cowling, Powley &
 //     Whitehouse 2012): one tree over the searcher's information sets, a
 //     fresh deal every iteration, and UCB over the children that deal
-//     allows, counting for each child how often it was available.
+//     allows, counting for each child how often it was available. A move
+//     that reveals something (a combat) leads to one node per outcome.
 // Both take the deal as a function, so they cannot look at the true state.
 // Leaves are valued by a cut-off rollout: playout moves for a few plies,
 // then the game's own heuristic.
@@ -61,6 +62,14 @@ struct CutoffRolloutEvaluator {
   }
 };
 
+// What every player learns when `a` is played in this state beyond the
+// action itself (Stratego: the ranks a combat reveals), as a code above 1;
+// 0 when nothing.
+template <class S>
+concept HasPublicOutcome = requires(const S& s, Action a) {
+  { s.public_outcome(a) } -> std::convertible_to<int>;
+};
+
 template <Game S>
 using Deal = std::function<S(Rng&)>;
 
@@ -114,12 +123,14 @@ class SoIsmcts {
         }
         if (untried_count > 0) {
           const Action a = untried[rng.uniform(static_cast<std::uint32_t>(untried_count))];
-          index = add_child(index, a, s.to_move());
+          index = outcome_node(add_child(index, a, s.to_move()), s, a);
           s.apply(a);
           break;
         }
-        index = select(index, legal);
-        s.apply(nodes_[static_cast<std::size_t>(index)].action);
+        const int child = select(index, legal);
+        const Action a = nodes_[static_cast<std::size_t>(child)].action;
+        index = outcome_node(child, s, a);
+        s.apply(a);
       }
       const Returns value = s.is_terminal() ? s.returns() : leaf_.rollout(s, rng);
       for (int n = index; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
@@ -147,6 +158,19 @@ class SoIsmcts {
     double value = 0;  // sum of the mover's returns
     std::vector<int> children;
   };
+
+  // The searcher's information set after `a` in this deal: the action's
+  // node, or when the move reveals something (a combat's ranks) a node
+  // under it for what was revealed, so that later choices can depend on
+  // what was seen. Selection reads only action nodes' statistics.
+  int outcome_node(int action_node, const S& s, Action a) {
+    int outcome = 0;
+    if constexpr (HasPublicOutcome<S>) outcome = s.public_outcome(a);
+    if (outcome == 0) return action_node;
+    // Keyed by -outcome: never a legal action, and no mover of its own.
+    const int existing = find_child(action_node, static_cast<Action>(-outcome));
+    return existing >= 0 ? existing : add_child(action_node, static_cast<Action>(-outcome), -1);
+  }
 
   int find_child(int index, Action a) const {
     for (int child : nodes_[static_cast<std::size_t>(index)].children)

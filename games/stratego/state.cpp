@@ -140,6 +140,7 @@ State State::from_setups(const std::string& red, const std::string& blue) {
   s.last_from_ = {-1, -1};
   s.last_to_ = {-1, -1};
   s.shuttles_ = {};
+  s.mark_setup();
   return s;
 }
 
@@ -161,6 +162,7 @@ State State::from_board(const std::string& squares, int to_move) {
         Piece{static_cast<std::int8_t>(t[0] == 'b'), r, false, false};
   }
   s.to_move_ = to_move;
+  s.mark_setup();
   // Ranks missing from the board count as lost, so the deals stay consistent.
   for (int owner = 0; owner < 2; ++owner) {
     std::array<int, 13> left{};
@@ -199,6 +201,12 @@ State State::random(Rng& rng, Setups setups) {
   const std::string red = random_setup(rng, setups);
   const std::string blue = random_setup(rng, setups);
   return from_setups(red, blue);
+}
+
+void State::mark_setup() {
+  setup_cells_ = 0;
+  for (int c = 0; c < kCells; ++c)
+    if (at(c).owner >= 0) setup_cells_ |= std::uint64_t{1} << c;
 }
 
 bool State::shuttle_forbidden(int from, int to) const {
@@ -326,10 +334,11 @@ Observation State::observation(int player) const {
   o.last_from = last_from_;
   o.last_to = last_to_;
   o.shuttles = shuttles_;
+  o.setup_cells = setup_cells_;
   return o;
 }
 
-State State::deal(const Observation& obs, Rng& rng) {
+State State::deal(const Observation& obs, Rng& rng, Setups prior) {
   State s(Empty{});
   s.cells_ = obs.cells;
   s.captured_ = obs.captured;
@@ -340,6 +349,7 @@ State State::deal(const Observation& obs, Rng& rng) {
   s.last_from_ = obs.last_from;
   s.last_to_ = obs.last_to;
   s.shuttles_ = obs.shuttles;
+  s.setup_cells_ = obs.setup_cells;
   const int enemy = 1 - obs.player;
   // The enemy's ranks not yet seen: the army less the lost and the revealed.
   std::array<int, 13> left{};
@@ -369,14 +379,28 @@ State State::deal(const Observation& obs, Rng& rng) {
   // pieces chosen uniformly in order, then the rest shuffled over the
   // others (every such deal has the same number of completions).
   std::array<bool, kCells> taken{};
-  for (Rank r : fixed) {
+  const auto place = [&](Rank r, const FixedVector<int, 8>& squares) {
     int pick;
     do {
-      pick = unmoved[rng.uniform(static_cast<std::uint32_t>(unmoved.size()))];
+      pick = squares[rng.uniform(static_cast<std::uint32_t>(squares.size()))];
     } while (taken[static_cast<std::size_t>(pick)]);
     taken[static_cast<std::size_t>(pick)] = true;
     s.cells_[static_cast<std::size_t>(pick)].rank = r;
+  };
+  // A guarded setup's Flag stands on the back row with a piece in front;
+  // placed first, so the Bomb's choice among the rest leaves every deal the
+  // same weight.
+  FixedVector<int, 8> flag_squares;
+  const bool flag_hidden = std::find(fixed.begin(), fixed.end(), kFlag) != fixed.end();
+  if (prior == Setups::kGuarded && flag_hidden) {
+    const int back = enemy == 0 ? 0 : kSize - 1, front = enemy == 0 ? 1 : kSize - 2;
+    for (int c : unmoved)
+      if (c / kSize == back && (obs.setup_cells >> (front * kSize + c % kSize) & 1))
+        flag_squares.push_back(c);
   }
+  if (!flag_squares.empty()) place(kFlag, flag_squares);
+  for (Rank r : fixed)
+    if (r != kFlag || flag_squares.empty()) place(r, unmoved);
   FixedVector<int, 8> rest;
   for (int c : unknown)
     if (!taken[static_cast<std::size_t>(c)]) rest.push_back(c);

@@ -77,6 +77,7 @@ struct Observation {
   bool over = false;
   std::array<std::int16_t, 2> last_from{-1, -1}, last_to{-1, -1};
   std::array<std::int8_t, 2> shuttles{};  // consecutive back-and-forth moves
+  std::uint64_t setup_cells = 0;          // squares occupied when play began (bit per cell)
   bool operator==(const Observation&) const = default;
 };
 
@@ -125,7 +126,9 @@ class State {
   // the ways to give the unknown enemy pieces the ranks not yet seen (a
   // piece that has moved is neither Bomb nor Flag).
   State sample_state(int player, Rng& rng) const { return deal(observation(player), rng); }
-  static State deal(const Observation& obs, Rng& rng);
+  // With `prior` kGuarded the deals also keep the Flag where a guarded
+  // setup can have put it: the setup's back row, behind a piece.
+  static State deal(const Observation& obs, Rng& rng, Setups prior = Setups::kUniform);
 
   std::string action_to_string(Action a) const;
   std::optional<Action> parse_action(std::string_view text) const;
@@ -144,6 +147,13 @@ class State {
   // gains most, else a random move among those that do not throw a piece
   // away (any move when every move does).
   Action playout_action(const ActionList& moves, Rng& rng) const;
+  // What both players learn from `a` beyond the move itself: a combat
+  // reveals both ranks (a code > 1); any other move, nothing (0).
+  int public_outcome(Action a) const {
+    const Piece& target = at(a % kCells);
+    if (target.owner < 0) return 0;
+    return 2 + at(a / kCells).rank * 13 + target.rank;
+  }
 
  private:
   struct Empty {};
@@ -151,6 +161,7 @@ class State {
   void add_moves(int from, ActionList& out) const;
   bool shuttle_forbidden(int from, int to) const;
   void finish_if_stuck();
+  void mark_setup();
 
   std::array<Piece, kCells> cells_{};
   std::array<std::array<std::int8_t, 13>, 2> captured_{};
@@ -158,6 +169,7 @@ class State {
   bool over_ = false;
   std::array<std::int16_t, 2> last_from_{-1, -1}, last_to_{-1, -1};
   std::array<std::int8_t, 2> shuttles_{};
+  std::uint64_t setup_cells_ = 0;
 };
 
 }  // namespace arbor::stratego

@@ -1,8 +1,11 @@
 // The Stratego-lite bots: no decision depends on what the bot may not see
 // (the same observation with the hidden ranks dealt differently gives the
 // same move), the searches take a flag that every consistent deal puts in
-// reach, and the ladder's first step holds at a reduced size.
+// reach, also when only the setups' rule says where it is, and the ladder's
+// first step holds at a reduced size.
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "cli/stratego_match.h"
 #include "cli/stratego_players.h"
@@ -13,11 +16,11 @@ namespace {
 
 using stratego::State;
 
-std::vector<State> positions() {
+std::vector<State> positions(State::Setups setups) {
   std::vector<State> out;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     Rng rng(seed);
-    State s = State::random(rng);
+    State s = State::random(rng, setups);
     ActionList moves;
     for (int ply = 0; ply < static_cast<int>(4 * seed) && !s.is_terminal(); ++ply) {
       s.legal_actions(moves);
@@ -29,18 +32,22 @@ std::vector<State> positions() {
 }
 
 TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
-  for (const char* kind : {"random", "greedy", "pimc", "ismcts"}) {
-    for (const State& s : positions()) {
-      const int me = s.to_move();
-      Rng rng(99);
-      const State other = s.sample_state(me, rng);  // the enemy's hidden ranks dealt anew
-      ASSERT_EQ(other.observation(me), s.observation(me));
-      StrategoBotSettings cfg;
-      cfg.kind = kind;
-      cfg.playouts = 300;
-      cfg.seed = 5;
-      auto a = make_stratego_bot(cfg), b = make_stratego_bot(cfg);
-      EXPECT_EQ(a->choose(s.observation(me)), b->choose(other.observation(me))) << kind;
+  for (const auto setups : {State::Setups::kUniform, State::Setups::kGuarded}) {
+    for (const char* kind : {"random", "greedy", "pimc", "ismcts"}) {
+      for (const State& s : positions(setups)) {
+        const int me = s.to_move();
+        Rng rng(99);
+        // The enemy's hidden ranks dealt anew, as the setups could have put them.
+        const State other = State::deal(s.observation(me), rng, setups);
+        ASSERT_EQ(other.observation(me), s.observation(me));
+        StrategoBotSettings cfg;
+        cfg.kind = kind;
+        cfg.playouts = 300;
+        cfg.seed = 5;
+        cfg.setups = setups;
+        auto a = make_stratego_bot(cfg), b = make_stratego_bot(cfg);
+        EXPECT_EQ(a->choose(s.observation(me)), b->choose(other.observation(me))) << kind;
+      }
     }
   }
 }
@@ -67,6 +74,30 @@ TEST(StrategoBots, SearchesTakeAFlagEveryDealPutsInReach) {
   }
 }
 
+TEST(StrategoBots, SearchesKnowWhereAGuardedSetupHidesTheFlag) {
+  // Blue's unmoved pieces are on c6, which had the Miner in front of it at
+  // the start, and a5, on the front row: each holds the Flag in half the
+  // uniform deals, but a guarded setup can only have put it on c6. Both
+  // Scouts can attack one of them.
+  State s = State::from_board(
+      ". . bF . . . "
+      "b2 . b3 . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . . . . . "
+      "r2 . r2 . . rF");
+  s.apply(*s.parse_action("a1-a2"));
+  s.apply(*s.parse_action("c5-d5"));  // the Miner steps aside
+  for (const char* kind : {"pimc", "ismcts"}) {
+    StrategoBotSettings cfg;
+    cfg.kind = kind;
+    cfg.playouts = 400;
+    cfg.setups = State::Setups::kGuarded;
+    auto bot = make_stratego_bot(cfg);
+    EXPECT_EQ(s.action_to_string(bot->choose(s.observation(0))), "c1-c6") << kind;
+  }
+}
+
 TEST(StrategoBots, GreedyBeatsRandomInSeatSwappedPairs) {
   const double score = run_stratego_match({"greedy", "random", 60, 100, 3});
   EXPECT_GT(score, 0.6);
@@ -83,6 +114,35 @@ TEST(StrategoBots, PlayShowsOnlyTheHumansSide) {
                                        "greedy", "--white", "random:5", "--games", "2"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_NE(m.out.find("a (greedy) against b (random:5)"), std::string::npos) << m.out;
+}
+
+TEST(StrategoBots, SearchersKeepTheirOwnExplorationUnlessOneIsGiven) {
+  // SO-ISMCTS plays with c = 0.4 unless --c-uct (flag or file) says otherwise.
+  const auto game = [](std::vector<std::string> extra) {
+    std::vector<std::string> args = {ARBOR_BINARY, "play",   "--game",  "stratego",
+                                     "--engine",   "ismcts", "--human", "none",
+                                     "--playouts", "60",     "--seed",  "3"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = testing::run_process(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const std::string by_default = game({});
+  EXPECT_EQ(by_default, game({"--c-uct", "0.4"}));
+  EXPECT_NE(by_default, game({"--c-uct", "1.41421"}));
+  testing::TempDir dir;
+  const std::string file = dir.file("c.toml");
+  std::ofstream(file) << "c-uct = 1.41421\n";
+  EXPECT_EQ(game({"--config", file}), game({"--c-uct", "1.41421"}));
+  // The match's bot specs the same way.
+  const auto match = [](const std::string& spec) {
+    const auto r =
+        testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black", spec,
+                              "--white", "pimc", "--games", "2", "--playouts", "60"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out.substr(0, r.out.find("a ("));  // the games, not the spec's name
+  };
+  EXPECT_EQ(match("ismcts"), match("ismcts:c=0.4"));
 }
 
 TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {

@@ -255,8 +255,11 @@ TEST(StrategoRules, NoMoveLosesAndThePlyLimitDraws) {
   EXPECT_LE(plies, kMaxPlies);
 }
 
-// Every way to give the unknown enemy pieces the ranks not yet seen.
-std::map<int, std::map<int, double>> exact_marginals(const Observation& o) {
+// Every way to give the unknown enemy pieces the ranks not yet seen; under
+// the guarded prior, only those with the Flag on the setup's back row
+// behind a piece.
+std::map<int, std::map<int, double>> exact_marginals(
+    const Observation& o, State::Setups prior = State::Setups::kUniform) {
   const int enemy = 1 - o.player;
   std::vector<int> cells;
   std::vector<int> ranks;
@@ -280,9 +283,15 @@ std::map<int, std::map<int, double>> exact_marginals(const Observation& o) {
   double total = 0;
   do {  // distinct permutations of the multiset: each labelling once
     bool ok = true;
-    for (std::size_t i = 0; i < cells.size(); ++i)
+    for (std::size_t i = 0; i < cells.size(); ++i) {
       ok = ok && !(o.cells[static_cast<std::size_t>(cells[i])].moved &&
                    (ranks[i] == kBomb || ranks[i] == kFlag));
+      if (prior == State::Setups::kGuarded && ranks[i] == kFlag) {
+        const int back = enemy == 0 ? 0 : kSize - 1, front = enemy == 0 ? 1 : kSize - 2;
+        ok = ok && cells[i] / kSize == back &&
+             (o.setup_cells >> (front * kSize + cells[i] % kSize) & 1);
+      }
+    }
     if (!ok) continue;
     total += 1;
     for (std::size_t i = 0; i < cells.size(); ++i) count[cells[i]][ranks[i]] += 1;
@@ -325,6 +334,43 @@ TEST(StrategoDeal, SamplesAgreeAndFollowTheExactMarginals) {
       EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
   // Moved pieces are never dealt a Bomb or Flag.
   EXPECT_EQ(exact.at(3 * kSize + 2).count(kBomb), 0u);
+}
+
+TEST(StrategoDeal, AGuardedPriorKeepsTheFlagBehindAPieceAndFollowsItsMarginals) {
+  // Blue's back row (row 6): a6, b6, d6 had a piece in front at the start,
+  // f6 did not; the General has stepped off d5 since, which d6 keeps as
+  // guarded. A Scout was lost.
+  State s = State::from_board(
+      "bF b2 . bB . bS "
+      "b3 bM . bG . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      "rM . . . rS . "
+      "r2 r3 . . . rF");
+  s.apply(move(s, "b1-c1"));
+  s.apply(move(s, "d5-d4"));
+  const Observation o = s.observation(0);
+  const auto exact = exact_marginals(o, State::Setups::kGuarded);
+  // Three squares can hold the Flag, the unguarded f6 and the front row never.
+  const int a6 = 5 * kSize, b6 = a6 + 1, d6 = a6 + 3, f6 = a6 + 5;
+  EXPECT_EQ(exact.at(f6).count(kFlag), 0u);
+  EXPECT_EQ(exact.at(4 * kSize).count(kFlag), 0u);
+  EXPECT_GT(exact.at(d6).at(kFlag), 0.0);
+  Rng rng(78);
+  std::map<int, std::map<int, double>> seen;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const State d = State::deal(o, rng, State::Setups::kGuarded);
+    ASSERT_EQ(d.observation(0), o);
+    for (const auto& [cell, m] : exact) seen[cell][d.at(cell).rank] += 1.0 / n;
+  }
+  for (const auto& [cell, m] : exact)
+    for (const auto& [rank, p] : m)
+      EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
+  EXPECT_NEAR(seen[a6][kFlag] + seen[b6][kFlag] + seen[d6][kFlag], 1.0, 1e-9);
+  // The uniform deal of the same observation puts it on f6 as often as on a6.
+  const auto uniform = exact_marginals(o);
+  EXPECT_NEAR(uniform.at(f6).at(kFlag), uniform.at(a6).at(kFlag), 1e-12);
 }
 
 }  // namespace

@@ -143,6 +143,10 @@ TEST(StrategoBots, SearchersKeepTheirOwnExplorationUnlessOneIsGiven) {
     return r.out.substr(0, r.out.find("a ("));  // the games, not the spec's name
   };
   EXPECT_EQ(match("ismcts"), match("ismcts:c=0.4"));
+  const auto zero = testing::run_process({ARBOR_BINARY, "play", "--game", "stratego", "--engine",
+                                          "ismcts", "--human", "none", "--c-uct", "0"});
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_NE(zero.err.find("ismcts need --c-uct above 0"), std::string::npos) << zero.err;
 }
 
 TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {

@@ -39,7 +39,8 @@ struct MatchConfig {
   std::int64_t seed = 1;           // stratego: setups and bots
   std::string setups = "uniform";  // stratego: uniform or guarded
   int games = 10;
-  int size = 0;  // 0: 9 for Go, 15 for gomoku
+  int first_game = 1;  // number of the first game: a resumed series goes on with new seeds
+  int size = 0;        // 0: 9 for Go, 15 for gomoku
   double komi = 7.0;
   double move_timeout = 60.0;
   int main_time = 0;  // GTP time_settings sent to both; 0 0 0: none
@@ -349,6 +350,7 @@ class ResultStore {
 
 int run_match(MatchConfig cfg) {
   if (cfg.game == "stratego") {
+    if (cfg.first_game != 1) throw ConfigError("first-game: Stratego series always start at 1");
     if (cfg.a.empty() || cfg.b.empty())
       throw ConfigError("both --black and --white bots are needed (random, greedy, pimc, ismcts)");
     run_stratego_match({cfg.a, cfg.b, cfg.games, cfg.playouts, static_cast<std::uint64_t>(cfg.seed),
@@ -376,7 +378,8 @@ int run_match(MatchConfig cfg) {
   double a_points = 0;
   int played = 0;
   int a_wins[2] = {0, 0}, b_wins[2] = {0, 0}, draws = 0;  // [as black, as white]
-  for (int g = 0; g < cfg.games; ++g) {
+  const int first = cfg.first_game - 1;
+  for (int g = first; g < first + cfg.games; ++g) {
     const bool a_black = g % 2 == 0;
     const GameResult r = cfg.game == "gomoku" ? gomoku_match.play_game(g) : go_match.play_game(g);
     const char* who = r.winner == 0 ? "a" : r.winner == 1 ? "b" : "nobody";
@@ -384,8 +387,8 @@ int run_match(MatchConfig cfg) {
     if (r.winner == 1) ++b_wins[a_black ? 1 : 0];
     if (r.winner < 0) a_points += 0.5, ++draws;
     std::printf("game %d/%d: a is %s; %s in %d moves (%s), %s wins; a %.1f of %d\n", g + 1,
-                cfg.games, a_black ? "Black" : "White", r.result.c_str(), r.moves, r.reason.c_str(),
-                who, a_points, g + 1);
+                first + cfg.games, a_black ? "Black" : "White", r.result.c_str(), r.moves,
+                r.reason.c_str(), who, a_points, g + 1 - first);
     std::fflush(stdout);
     if (!cfg.sgf_dir.empty()) {
       char name[32];
@@ -395,7 +398,7 @@ int run_match(MatchConfig cfg) {
     if (store)
       store->add(a_black ? cfg.a : cfg.b, a_black ? cfg.b : cfg.a, cfg, r, who,
                  r.seconds[a_black ? 0 : 1], r.seconds[a_black ? 1 : 0]);
-    played = g + 1;
+    played = g + 1 - first;
     if (sprt) {
       const int wins = a_wins[0] + a_wins[1], losses = b_wins[0] + b_wins[1];
       const double llr = sprt_llr(wins, draws, losses, elo0, elo1);
@@ -437,6 +440,10 @@ Command add_match_command(CLI::App& parent) {
       "Command line of engine a (Black in the first game); {game} becomes the game number");
   options->add("white", &cfg->b, "Command line of engine b (White in the first game)");
   options->add("games", &cfg->games, "Games to play", 1, 1'000'000);
+  options->add("first-game", &cfg->first_game,
+               "Number of the first game, for {game} and the colours (odd: a is Black); a series "
+               "resumed after N games starts at N + 1",
+               1, 1'000'000);
   options->add("game", &cfg->game,
                "Game: GTP engines play Go, Gomocup brains gomoku, built-in bots Stratego-lite",
                {"go", "gomoku", "stratego"});

@@ -38,6 +38,10 @@ add_subdirectory(cli)
 # The tools/ scripts' own checks.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME Tools.TournamentEloSelftest COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/tournament --selftest)
+add_test(NAME Tools.TournamentResumesPairsPlayedAtOnce
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/tournament_resume.sh)
+set_tests_properties(Tools.TournamentResumesPairsPlayedAtOnce PROPERTIES
+  ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
 # A tiny ladder: the script runs every rung and reads every score line.
 add_test(NAME Tools.StrategoLadderReadsEveryRung
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stratego_ladder 4 30 uniform)

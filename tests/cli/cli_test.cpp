@@ -236,6 +236,38 @@ TEST(Cli, MatchEnginesThatFailLoseTheirGamesAndTheMatchGoesOn) {
   EXPECT_NE(r.out.find("no answer within"), std::string::npos) << r.out;
 }
 
+TEST(Cli, AResumedMatchPlaysTheGamesTheWholeSeriesWouldHave) {
+  testing::TempDir dir;
+  const auto series = [&](const std::string& out, const std::string& games,
+                          const std::string& first) {
+    return run_process({kArbor, "match", "--black", kArbor + " gtp --playouts 60 --seed {game}",
+                        "--white", kArbor + " gtp --playouts 20 --seed {game}", "--size", "7",
+                        "--games", games, "--first-game", first, "--sgf-dir", dir.file(out)});
+  };
+  const auto whole = series("whole", "3", "1");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const auto rest = series("rest", "2", "2");
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  EXPECT_NE(rest.out.find("game 2/3: a is White"), std::string::npos) << rest.out;
+  EXPECT_NE(rest.out.find("game 3/3: a is Black"), std::string::npos) << rest.out;
+  const auto text = [](const std::string& path) {
+    std::ifstream in(path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  EXPECT_FALSE(std::ifstream(dir.file("rest") + "/game-0001.sgf")) << "game 1 was not asked for";
+  for (const char* name : {"/game-0002.sgf", "/game-0003.sgf"}) {
+    const std::string a = text(dir.file("whole") + name), b = text(dir.file("rest") + name);
+    EXPECT_FALSE(a.empty()) << name;
+    EXPECT_EQ(a, b) << name;
+  }
+  const auto stratego = run_process({kArbor, "match", "--game", "stratego", "--black", "random",
+                                     "--white", "greedy", "--first-game", "3"});
+  EXPECT_EQ(stratego.exit_code, 2);
+  EXPECT_NE(stratego.err.find("first-game"), std::string::npos) << stratego.err;
+}
+
 TEST(Cli, MatchStopsWhenTheSprtDecides) {
   const auto r = run_process(
       {kArbor, "match", "--black", kArbor + " gtp --playouts 400 --seed {game}", "--white",

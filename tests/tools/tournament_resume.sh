@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# tools/tournament run twice on tiny engines: the second run, asked for one
+# game more a pair, plays exactly the missing game of each pair, numbered on.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/../.." && pwd)
+arbor=${ARBOR:?ARBOR names the arbor binary}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+engines=("p10=$arbor gtp --playouts 10 --seed {game}" "p30=$arbor gtp --playouts 30 --seed {game}"
+  "p60=$arbor gtp --playouts 60 --seed {game}")
+run() { python3 "$here/tools/tournament" --arbor "$arbor" --size 5 --jobs 2 --out "$out" --games "$1" "${engines[@]}"; }
+fail() { echo "FAIL: $*"; exit 1; }
+run 1 > "$out/first.txt"
+[[ $(sqlite3 "$out/results.sqlite" "SELECT count(*) FROM match_games") == 3 ]] || fail "first run: not 3 games"
+run 2 > "$out/second.txt"
+[[ $(sqlite3 "$out/results.sqlite" "SELECT count(*) FROM match_games") == 6 ]] || fail "second run: not 6 games"
+for pair in p10-p30 p10-p60 p30-p60; do
+  [[ -f $out/sgf/$pair/game-0001.sgf && -f $out/sgf/$pair/game-0002.sgf ]] || fail "$pair: games 1 and 2 expected"
+done
+grep -q "game 2/2: a is White" "$out/second.txt" || fail "the resumed game is not game 2 with colours swapped"
+! grep -q "game 1/" "$out/second.txt" || fail "the second run replayed game 1"
+grep -q "p10 against p30 .* of 2" "$out/second.txt" || fail "no pair table"
+run 2 > "$out/third.txt"
+grep -q "p10 against p30: 2 games stored" "$out/third.txt" || fail "a complete pair was played again"
+echo "tournament resume: passed"

@@ -37,12 +37,13 @@ struct RandomRollout {
 // ... or drawn from a move policy over the game's move features, for a game
 // that offers them (`state.playout_with(rng, score)`, Go); Policy has
 // `float score(std::span<const int> feature_ids) const` (nn::LinearPolicy).
-// Other games fall back to random playouts.
+// Other games, and a rollout given no policy, fall back to random playouts.
 template <class Policy>
 struct PolicyRollout {
   const Policy* policy = nullptr;
   template <Game S>
   Returns operator()(const S& state, Rng& rng) const {
+    if (policy == nullptr) return random_playout(state, rng);
     const auto score = [this](std::span<const int> ids) { return policy->score(ids); };
     if constexpr (requires { state.playout_with(rng, score); }) {
       return state.playout_with(rng, score);

@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "core/rng.h"
+#include "engine/rollout.h"
+#include "games/go/state.h"
 #include "nn/linear_policy.h"
 #include "nn/net_config.h"
 #include "tests/support/process.h"
@@ -90,6 +92,18 @@ TEST(LinearPolicy, LearnsAPlantedRule) {
     hits += p.best(make(&target)) == target ? 1 : 0;
   }
   EXPECT_GE(hits, 195);
+}
+
+// AlphaGo-style search without a rollout file plays uniform random
+// playouts: the same ones, draw for draw, as the plain random rollout.
+TEST(LinearPolicy, ARolloutWithoutAPolicyIsTheRandomPlayout) {
+  go::State s(9);
+  s.apply(s.parse_action("E5").value());
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng a(seed), b(seed);
+    EXPECT_EQ(PolicyRollout<nn::LinearPolicy>{}(s, a), RandomRollout{}(s, b)) << seed;
+    EXPECT_EQ(a.next(), b.next()) << seed;
+  }
 }
 
 TEST(LinearPolicy, FileRoundTripsAndRefusesDamage) {

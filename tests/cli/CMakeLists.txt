@@ -18,5 +18,6 @@ target_compile_definitions(cli_stratego_test PRIVATE ARBOR_BINARY="$<TARGET_FILE
 add_dependencies(cli_stratego_test arbor)
 arbor_test(cli_alphago_test SLOW alphago_cli_test.cpp)
 target_link_libraries(cli_alphago_test PRIVATE arbor_selfplay arbor_nn arbor_games)
-target_compile_definitions(cli_alphago_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>")
+target_compile_definitions(cli_alphago_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>"
+  ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(cli_alphago_test arbor)

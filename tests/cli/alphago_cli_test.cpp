@@ -245,6 +245,39 @@ TEST(AlphaGoCli, ExpertGamesImportSgfAndTheSlPolicy) {
   EXPECT_TRUE(std::filesystem::exists(store->models("sl-policy")[0].path));
 }
 
+// The nets shipped in models/ (tools/alphago_9x9) load and play 9x9 through
+// `arbor gtp --engine alphago`, and the search beats uniform random play
+// even on 30 playouts a move.
+TEST(AlphaGoCli, ShippedNetsPlay9x9) {
+  const std::string models = ARBOR_MODELS_DIR;
+  const std::string sl = models + "/go9-alphago-sl-policy.arbnn",
+                    value = models + "/go9-alphago-value.arbnn",
+                    rollout = models + "/go9-alphago-rollout.arblin";
+  std::vector<std::string> duel = {
+      ARBOR_BINARY, "duel",    "--game",     "go",     "--size",       "9", "--games", "2",
+      "--a-engine", "alphago", "--b-engine", "random", "--a-playouts", "30"};
+  for (const std::string& arg : {std::string("--a-model"), sl, std::string("--a-value-model"),
+                                 value, std::string("--a-rollout-model"), rollout})
+    duel.push_back(arg);
+  const auto played = testing::run_process(duel);
+  ASSERT_EQ(played.exit_code, 0) << played.err;
+  EXPECT_NE(played.out.find("a (alphago) against b (random): 2.0 of 2"), std::string::npos)
+      << played.out;
+  const auto gtp = testing::run_process(
+      {ARBOR_BINARY, "gtp", "--engine", "alphago", "--model", sl, "--value-model", value,
+       "--rollout-model", rollout, "--playouts", "50", "--resign-winrate", "0"},
+      "boardsize 9\nclear_board\ngenmove b\nquit\n");
+  EXPECT_EQ(gtp.exit_code, 0) << gtp.err;
+  EXPECT_TRUE(std::regex_search(gtp.out, std::regex(R"(= [A-HJ][1-9]\n\n=\s*\n\n$)"))) << gtp.out;
+  // The RL policy is a net of the same shape: it loads as the prior net.
+  const auto rl = testing::run_process(
+      {ARBOR_BINARY, "gtp", "--engine", "alphago", "--model",
+       models + "/go9-alphago-rl-policy.arbnn", "--value-model", value, "--playouts", "20"},
+      "boardsize 9\ngenmove w\nquit\n");
+  EXPECT_EQ(rl.exit_code, 0) << rl.err;
+  EXPECT_TRUE(std::regex_search(rl.out, std::regex(R"(= [A-HJ][1-9]\n\n)"))) << rl.out;
+}
+
 TEST(AlphaGoCli, ClearErrors) {
   testing::TempDir dir;
   const std::string db = dir.file("run.sqlite");

@@ -33,6 +33,7 @@ struct ZeroConfig {
   std::string db;
   GameChoice game{"tictactoe"};
   std::string preset = "tiny";
+  std::string init_model;  // empty: generation 0 has fresh weights
   std::int64_t seed = 1;
   // self-play
   int games = 20;
@@ -67,6 +68,9 @@ void add_common(Options& o, ZeroConfig& c) {
 }
 void add_selfplay(Options& o, ZeroConfig& c) {
   o.add("preset", &c.preset, "Net preset of generation 0", {"tiny", "small", "medium"});
+  o.add("init-model", &c.init_model,
+        "Weight file copied as generation 0 of a new run instead of fresh weights (a warm start; "
+        "its optimizer state is dropped)");
   o.add("games", &c.games, "Self-play games", 1, 10'000'000);
   o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
   o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
@@ -104,14 +108,32 @@ std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
 // The best usable model, making generation 0 (fresh weights) on a new run.
 template <Game S>
 LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& start) {
+  if (!c.init_model.empty() && !std::filesystem::is_regular_file(c.init_model))
+    throw ConfigError("init-model: " + c.init_model + ": no such file");
+  const std::string init_digest = c.init_model.empty() ? "" : file_digest(c.init_model);
   if (store.best_model()) {
+    // Resuming with --init-model is allowed (the same command runs again),
+    // but not with another file than the run started from.
+    if (!init_digest.empty() &&
+        store.models("zero").front().metrics.find(init_digest) == std::string::npos)
+      throw ConfigError("init-model: " + c.init_model +
+                        " is not the net this run's generation 0 was copied from");
     if (auto best = newest_usable(store, start, true)) return std::move(*best);
     throw nn::NnError("no promoted generation of this run has a usable weight file");
   }
-  Rng rng(static_cast<std::uint64_t>(c.seed));
-  nn::PolicyValueNet<float> net(net_config_of(start, c.preset));
-  net.init(rng);
-  write_model(store, net, nullptr, 0, c.db, start, true, "initial");
+  if (!init_digest.empty()) {
+    nn::LoadedNet init = nn::load_net(c.init_model);
+    const PlaneShape p = start.plane_shape();
+    nn::check_compatible(init, c.init_model, p.planes, p.height, p.width, start.num_actions(),
+                         tag_of(start));
+    write_model(store, *init.net, nullptr, 0, c.db, start, true,
+                "initial: copy of " + c.init_model + " sha256=" + init_digest);
+  } else {
+    Rng rng(static_cast<std::uint64_t>(c.seed));
+    nn::PolicyValueNet<float> net(net_config_of(start, c.preset));
+    net.init(rng);
+    write_model(store, net, nullptr, 0, c.db, start, true, "initial");
+  }
   return load_model(*store.best_model(), start);
 }
 

@@ -172,6 +172,62 @@ TEST(Loop, DamagedModelIsReportedAndTheRunGoesOnFromTheLastGoodOne) {
   EXPECT_EQ(models[2].generation, 2);
 }
 
+// A warm start: generation 0 of a new run is the given net, weights for
+// weights (its optimizer state dropped); the run resumes under the same
+// command, and refuses another net or one for another game.
+TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
+  testing::TempDir dir;
+  const std::string first = dir.file("first.sqlite");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "loop", "--db", first, "--iterations", "1",
+                                  "--games", "10", "--steps", "5", "--threshold", "0", "--threads",
+                                  "1", "--report-games", "0"})
+                .exit_code,
+            0);
+  const auto trained = open_store(first, false)->models();
+  ASSERT_EQ(trained.size(), 2u);
+  const std::string init = trained[1].path;  // trained, with its optimizer state
+
+  const std::string db = dir.file("warm.sqlite");
+  const auto selfplay = [&](const std::string& model, const std::string& game) {
+    return testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--game", game,
+                                 "--init-model", model, "--games", "2", "--threads", "1"});
+  };
+  auto r = selfplay(init, "tictactoe");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto models = open_store(db, false)->models();
+  ASSERT_EQ(models.size(), 1u);
+  EXPECT_EQ(models[0].generation, 0);
+  EXPECT_TRUE(models[0].promoted);
+  const nn::LoadedNet copy = nn::load_net(models[0].path), source = nn::load_net(init);
+  EXPECT_FALSE(copy.optimizer.has_value());
+  ASSERT_TRUE(source.optimizer.has_value());
+  EXPECT_EQ(nn::serialize_net(*copy.net, copy.tag, nullptr),
+            nn::serialize_net(*source.net, source.tag, nullptr));
+  EXPECT_EQ(open_store(db, false)->game_count(), 2);
+
+  r = selfplay(init, "tictactoe");  // the same command again: the run goes on
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(open_store(db, false)->game_count(), 4);
+  EXPECT_EQ(open_store(db, false)->models().size(), 1u);
+
+  r = selfplay(trained[0].path, "tictactoe");  // another net than generation 0's
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is not the net this run's generation 0 was copied from"), std::string::npos)
+      << r.err;
+
+  const std::string gomoku = dir.file("gomoku.sqlite");
+  r = testing::run_process({ARBOR_BINARY, "selfplay", "--db", gomoku, "--game", "gomoku", "--size",
+                            "5", "--init-model", init, "--games", "1"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(init), std::string::npos) << r.err;
+  EXPECT_TRUE(open_store(gomoku, false)->models().empty());
+
+  r = selfplay(dir.file("missing.arbnn"), "tictactoe");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  EXPECT_EQ(open_store(db, false)->game_count(), 4);
+}
+
 bool intact(const std::string& db) {
   Database d(db, false);
   Statement check(d.handle(), "PRAGMA integrity_check");

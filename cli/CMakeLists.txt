@@ -5,6 +5,8 @@ add_library(arbor_cli_lib STATIC options.cpp engine_options.cpp play.cpp duel.cp
   bench.cpp bench_search.cpp bench_nn.cpp nn_command.cpp zero.cpp report.cpp rl_command.cpp
   alphago.cpp)
 target_include_directories(arbor_cli_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# Where `arbor gtp` finds the shipped nets when ARBOR_MODELS_DIR is not set.
+target_compile_definitions(arbor_cli_lib PRIVATE ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(arbor_cli_lib PUBLIC arbor_engine arbor_nn arbor_selfplay arbor_gtp arbor_rl arbor_games SQLite::SQLite3 CLI11::CLI11
   tomlplusplus::tomlplusplus)
 

@@ -1,6 +1,9 @@
 // `arbor gtp`: the GTP engine, with UCT (rollouts), Arbor-Zero (PUCT with a
 // net) or AlphaGo-style search (two nets and a rollout policy) choosing the
 // moves.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -15,6 +18,9 @@
 namespace arbor::cli {
 
 namespace {
+
+// Visits a move of the default Zero player: about a second on one core.
+constexpr int kDefaultZeroVisits = 800;
 
 struct GtpCommandConfig {
   EngineSettings engine;
@@ -161,6 +167,31 @@ class RandomGoPlayer final : public gtp::GoPlayer {
   Rng rng_;
 };
 
+// What `arbor gtp` plays when no --engine is given: Arbor-Zero with the
+// shipped 9x9 net on 9x9 boards and UCT with rollouts on the others, so a
+// GUI can still change the board size.
+class DefaultGoPlayer final : public gtp::GoPlayer {
+ public:
+  DefaultGoPlayer(std::unique_ptr<gtp::GoPlayer> zero, int zero_size,
+                  std::unique_ptr<gtp::GoPlayer> uct)
+      : zero_(std::move(zero)), zero_size_(zero_size), uct_(std::move(uct)) {}
+  go::Point genmove(
+      const go::State& state, go::Color color, const gtp::ThinkLimits& limits, bool* resign,
+      const std::function<bool(const std::vector<gtp::MoveInfo>&)>* analysis) override {
+    gtp::GoPlayer& p = state.size() == zero_size_ ? *zero_ : *uct_;
+    return p.genmove(state, color, limits, resign, analysis);
+  }
+  void reset() override {
+    zero_->reset();
+    uct_->reset();
+  }
+
+ private:
+  std::unique_ptr<gtp::GoPlayer> zero_;
+  int zero_size_;
+  std::unique_ptr<gtp::GoPlayer> uct_;
+};
+
 SearchConfig puct_config_of(const EngineSettings& e) {
   SearchConfig c = search_config_of(e);
   c.rule = SelectionRule::kPuct;
@@ -193,11 +224,38 @@ std::unique_ptr<gtp::GoPlayer> make_go_player(const GtpCommandConfig& cfg) {
   throw ConfigError("engine '" + e.engine + "' does not play Go");
 }
 
+// The shipped 9x9 Go net: in $ARBOR_MODELS_DIR, else in the source tree's
+// models/ (where a built tree finds it). Empty when there is none.
+std::string default_go_net() {
+  const char* env = std::getenv("ARBOR_MODELS_DIR");
+  const std::filesystem::path path =
+      std::filesystem::path(env != nullptr ? env : ARBOR_MODELS_DIR) / "go9-zero.arbnn";
+  return std::filesystem::is_regular_file(path) ? path.string() : std::string();
+}
+
+// Without --engine: the default player when the shipped net is there (with
+// kDefaultZeroVisits a move unless --playouts is given), plain UCT when not.
+std::unique_ptr<gtp::GoPlayer> make_default_go_player(GtpCommandConfig cfg, bool playouts_given) {
+  const std::string net = default_go_net();
+  if (net.empty()) return make_go_player(cfg);
+  GtpCommandConfig zero = cfg;
+  zero.engine.engine = "zero";
+  zero.engine.model = net;
+  if (!playouts_given) zero.engine.playouts = kDefaultZeroVisits;
+  std::fprintf(stderr, "arbor gtp: Arbor-Zero with %s on 9x9, UCT with rollouts on other sizes\n",
+               net.c_str());
+  return std::make_unique<DefaultGoPlayer>(make_go_player(zero), go_size_of_net(net, "model"),
+                                           make_go_player(cfg));
+}
+
 }  // namespace
 
 Command add_gtp_command(CLI::App& parent) {
-  CLI::App* app = add_subcommand(parent, "gtp",
-                                 "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers)");
+  CLI::App* app = add_subcommand(
+      parent, "gtp",
+      "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers). Without --engine: "
+      "Arbor-Zero with the shipped models/go9-zero.arbnn on 9x9 (800 "
+      "visits a move unless --playouts), UCT on other sizes");
   auto cfg = std::make_shared<GtpCommandConfig>();
   auto options = std::make_shared<Options>(*app);
   add_engine_options(*options, cfg->engine, "");
@@ -216,7 +274,10 @@ Command add_gtp_command(CLI::App& parent) {
             g.version = ARBOR_VERSION;
             g.ownership_playouts = cfg->ownership_playouts;
             g.seed = static_cast<std::uint64_t>(cfg->engine.seed);
-            gtp::GtpEngine engine(make_go_player(*cfg), g);
+            gtp::GtpEngine engine(options->given("engine")
+                                      ? make_go_player(*cfg)
+                                      : make_default_go_player(*cfg, options->given("playouts")),
+                                  g);
             engine.run(std::cin, std::cout);
             return 0;
           }};

@@ -1,5 +1,6 @@
 arbor_test(cli_test cli_test.cpp)
-target_compile_definitions(cli_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>")
+target_compile_definitions(cli_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>"
+  ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(cli_test arbor)
 arbor_test(cli_bench_signature_test bench_signature_test.cpp)
 target_link_libraries(cli_bench_signature_test PRIVATE arbor_cli_lib)

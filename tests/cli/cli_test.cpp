@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -187,7 +188,7 @@ TEST(Cli, BenchPrintsASignature) {
 
 TEST(Cli, GtpPlaysAndAnalysesWithTheRealEngine) {
   const auto r = run_process(
-      {kArbor, "gtp", "--playouts", "500"},
+      {kArbor, "gtp", "--engine", "uct", "--playouts", "500"},
       "boardsize 9\nclear_board\n1 genmove b\n2 lz-analyze w 10\n\n3 play w zz\nquit\n");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("=1 "), std::string::npos) << r.out;
@@ -196,12 +197,50 @@ TEST(Cli, GtpPlaysAndAnalysesWithTheRealEngine) {
   EXPECT_EQ(r.out.find("[warn]"), std::string::npos) << "logs belong on stderr";
 }
 
+// Without --engine, `arbor gtp` plays the shipped 9x9 net (the file
+// go9-zero.arbnn of $ARBOR_MODELS_DIR) on 9x9 and UCT on other sizes; with no
+// such file, UCT everywhere. Each move is checked against the engine named
+// outright with the same settings (one thread, a fixed seed: the same move).
+TEST(Cli, GtpPlaysTheShippedNetOn9x9ByDefault) {
+  testing::TempDir dir;
+  const std::string net = dir.file("go9-zero.arbnn");
+  std::filesystem::copy_file(std::string(ARBOR_MODELS_DIR) + "/go9-alphago-sl-policy.arbnn", net);
+  // The first move on an empty board of `size`, and what was said on stderr.
+  const auto first_move = [&](const std::string& models, int size,
+                              std::vector<std::string> engine) {
+    std::vector<std::string> argv{"/usr/bin/env", "ARBOR_MODELS_DIR=" + models,
+                                  kArbor,         "gtp",
+                                  "--playouts",   "40",
+                                  "--seed",       "3"};
+    argv.insert(argv.end(), engine.begin(), engine.end());
+    const auto r = run_process(argv, "boardsize " + std::to_string(size) + "\ngenmove b\nquit\n");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const std::size_t at = r.out.find("\n\n= ");
+    EXPECT_NE(at, std::string::npos) << r.out;
+    return std::make_pair(
+        at == std::string::npos ? "" : r.out.substr(at + 4, r.out.find('\n', at + 4) - at - 4),
+        r.err);
+  };
+  const auto nine = first_move(dir.path(), 9, {});
+  EXPECT_NE(nine.second.find("Arbor-Zero with " + net + " on 9x9"), std::string::npos)
+      << nine.second;
+  EXPECT_EQ(nine.first, first_move(dir.path(), 9, {"--engine", "zero", "--model", net}).first);
+  const std::string uct9 = first_move(dir.path(), 9, {"--engine", "uct"}).first;
+  EXPECT_NE(nine.first, uct9) << "the check cannot tell the engines apart";
+  EXPECT_EQ(first_move(dir.path(), 7, {}).first,
+            first_move(dir.path(), 7, {"--engine", "uct"}).first);
+
+  const auto without_net = first_move(dir.file("none"), 9, {});
+  EXPECT_EQ(without_net.second.find("Arbor-Zero"), std::string::npos) << without_net.second;
+  EXPECT_EQ(without_net.first, uct9);
+}
+
 TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
   testing::TempDir dir;
   const auto r =
-      run_process({kArbor, "match", "--black", kArbor + " gtp --playouts 200", "--white",
-                   "/usr/games/gnugo --mode gtp --level 1", "--games", "1", "--size", "9",
-                   "--sgf-dir", dir.file("sgf"), "--db", dir.file("results.sqlite")});
+      run_process({kArbor, "match", "--black", kArbor + " gtp --engine uct --playouts 200",
+                   "--white", "/usr/games/gnugo --mode gtp --level 1", "--games", "1", "--size",
+                   "9", "--sgf-dir", dir.file("sgf"), "--db", dir.file("results.sqlite")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("game 1/1: a is Black; "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Elo difference"), std::string::npos) << r.out;
@@ -216,7 +255,7 @@ TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
 }
 
 TEST(Cli, MatchEnginesThatFailLoseTheirGamesAndTheMatchGoesOn) {
-  const std::string arbor = kArbor + " gtp --playouts 50";
+  const std::string arbor = kArbor + " gtp --engine uct --playouts 50";
   // Answers "= A1" to everything: its second move is illegal.
   const std::string parrot = "while read l; do printf '= A1\\n\\n'; done";
   auto r = run_process(
@@ -269,9 +308,10 @@ TEST(Cli, AResumedMatchPlaysTheGamesTheWholeSeriesWouldHave) {
 }
 
 TEST(Cli, MatchStopsWhenTheSprtDecides) {
-  const auto r = run_process(
-      {kArbor, "match", "--black", kArbor + " gtp --playouts 400 --seed {game}", "--white",
-       kArbor + " gtp --playouts 10 --seed {game}", "--games", "40", "--sprt", "0,200"});
+  const auto r = run_process({kArbor, "match", "--black",
+                              kArbor + " gtp --engine uct --playouts 400 --seed {game}", "--white",
+                              kArbor + " gtp --engine uct --playouts 10 --seed {game}", "--games",
+                              "40", "--sprt", "0,200"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("SPRT: H1 (a is at least elo1 better) accepted after"), std::string::npos)
       << r.out;

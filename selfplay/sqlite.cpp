@@ -1,14 +1,45 @@
 #include "selfplay/sqlite.h"
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 namespace arbor::selfplay {
 
+namespace {
+
+// What SQLite's "disk I/O error" was: the failed operation, with the
+// system's word for it when SQLite kept the errno.
+std::string os_reason(sqlite3* db) {
+  if (db == nullptr) return "";
+  const int rc = sqlite3_extended_errcode(db);
+  if ((rc & 0xff) != SQLITE_IOERR && rc != SQLITE_FULL && rc != SQLITE_CANTOPEN) return "";
+  std::string what;
+  switch (rc) {
+    case SQLITE_IOERR_WRITE:
+      what = ": a write to the file failed (a full disk, a file-size limit, a failing device)";
+      break;
+    case SQLITE_IOERR_FSYNC:
+      what = ": flushing the file to disk failed";
+      break;
+    case SQLITE_IOERR_READ:
+    case SQLITE_IOERR_SHORT_READ:
+      what = ": a read from the file failed";
+      break;
+    default:
+      break;
+  }
+  if (const int e = sqlite3_system_errno(db); e != 0)
+    what += std::string(" (") + std::strerror(e) + ")";
+  return what;
+}
+
+}  // namespace
+
 void throw_sqlite(sqlite3* db, const std::string& what) {
   const char* file = db ? sqlite3_db_filename(db, "main") : nullptr;
   std::string msg = std::string(file && *file ? file : "database") + ": " + what;
-  if (db) msg += ": " + std::string(sqlite3_errmsg(db));
+  if (db) msg += ": " + std::string(sqlite3_errmsg(db)) + os_reason(db);
   throw StoreError(msg);
 }
 
@@ -96,7 +127,7 @@ void Database::exec(std::string_view sql) {
   const std::string s(sql);
   if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg =
-        path_ + ": " + (err ? err : "error") + " (in '" + s.substr(0, 60) + "')";
+        path_ + ": " + (err ? err : "error") + os_reason(db_) + " (in '" + s.substr(0, 60) + "')";
     sqlite3_free(err);
     throw StoreError(msg);
   }

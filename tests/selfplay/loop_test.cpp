@@ -288,6 +288,38 @@ TEST(Loop, KilledSelfplayLeavesWholeGamesAndTheRunResumes) {
   EXPECT_EQ(train.exit_code, 0) << train.err;
 }
 
+// A disk that fills up under `arbor selfplay`: a file-size limit makes the
+// store's writes fail part way through a transaction, as a full disk does.
+// The worker stops with an error that says why, every game committed
+// before is whole, and the run goes on once there is room again.
+TEST(Loop, AFullDiskStopsSelfplayWithAClearErrorAndLosesNothing) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "10"}).exit_code,
+            0);
+  const auto size_kib = std::filesystem::file_size(db) / 1024;
+  // SIGXFSZ ignored: a write past the limit then fails with EFBIG.
+  const std::string limited = "trap '' XFSZ; ulimit -f " + std::to_string(size_kib + 16) +
+                              "; exec " + ARBOR_BINARY + " selfplay --db " + db +
+                              " --games 100000 --threads 2";
+  const auto full = testing::run_process({"/bin/bash", "-c", limited});
+  EXPECT_EQ(full.exit_code, 1) << full.err;
+  EXPECT_NE(full.err.find("arbor selfplay: error: " + db), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("a write to the file failed"), std::string::npos) << full.err;
+  ASSERT_TRUE(intact(db));
+  Database d(db, false);
+  Statement bad(d.handle(),
+                "SELECT count(*) FROM games g WHERE g.samples != (SELECT count(*) FROM samples s "
+                "WHERE s.game = g.id)");
+  ASSERT_TRUE(bad.step());
+  EXPECT_EQ(bad.integer(0), 0) << "a game with missing or extra samples";
+  const std::int64_t games = open_store(db, false)->game_count();
+  EXPECT_GE(games, 10);
+  const auto again = testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "3"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(open_store(db, false)->game_count(), games + 3);
+}
+
 // `arbor train` killed at random moments, some runs finishing first: each
 // generation is there whole (row, file, digest and its training log) or not
 // at all, and the loop carries on.

@@ -43,8 +43,10 @@ std::string rollout_tag_of(const S& s) {
   return os.str();
 }
 
+// Absolute, so that the paths the store records do not depend on the
+// directory a command was started in.
 inline std::string models_dir(const std::string& db) {
-  std::filesystem::path p(db);
+  const std::filesystem::path p = std::filesystem::absolute(db);
   return (p.parent_path() / (p.stem().string() + "-models")).string();
 }
 

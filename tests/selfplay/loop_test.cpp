@@ -228,6 +228,20 @@ TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
   EXPECT_EQ(open_store(db, false)->game_count(), 4);
 }
 
+// A run started with a relative --db goes on from another directory: the
+// store records where its nets are, not where the command ran.
+TEST(Loop, ARunStartedWithARelativePathResumesFromAnotherDirectory) {
+  testing::TempDir dir;
+  const auto r = testing::run_process(
+      {"/bin/bash", "-c",
+       "cd " + dir.path() + " && exec " + ARBOR_BINARY + " selfplay --db run.sqlite --games 2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto again = testing::run_process(
+      {ARBOR_BINARY, "selfplay", "--db", dir.file("run.sqlite"), "--games", "2"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(open_store(dir.file("run.sqlite"), false)->game_count(), 4);
+}
+
 bool intact(const std::string& db) {
   Database d(db, false);
   Statement check(d.handle(), "PRAGMA integrity_check");

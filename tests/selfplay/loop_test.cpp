@@ -334,6 +334,44 @@ TEST(Loop, AFullDiskStopsSelfplayWithAClearErrorAndLosesNothing) {
   EXPECT_EQ(open_store(db, false)->game_count(), games + 3);
 }
 
+// A store its user may not write, the file alone or its folder too:
+// self-play stops with an error that says so, and the games stay. As root,
+// whom file modes do not stop, the worker runs as the user nobody.
+TEST(Loop, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
+  constexpr uid_t kNobody = 65534;
+  for (const bool folder_too : {false, true}) {
+    testing::TempDir dir;
+    const std::string db = dir.file("run.sqlite");
+    ASSERT_EQ(
+        testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "3"}).exit_code, 0);
+    std::vector<std::string> argv;
+    namespace fs = std::filesystem;
+    fs::permissions(dir.path(), fs::perms::owner_all | fs::perms::group_read |
+                                    fs::perms::group_exec | fs::perms::others_read |
+                                    fs::perms::others_exec);
+    if (geteuid() == 0) {
+      if (!folder_too) {
+        ASSERT_EQ(chown(dir.path().c_str(), kNobody, kNobody), 0);
+        ASSERT_EQ(chown(db.c_str(), kNobody, kNobody), 0);
+      }
+      argv = {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"};
+    } else if (folder_too) {
+      fs::permissions(dir.path(), fs::perms::owner_write, fs::perm_options::remove);
+    }
+    fs::permissions(db, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    for (const std::string a : {ARBOR_BINARY, "selfplay", "--db", db.c_str(), "--games", "2"})
+      argv.push_back(a);
+    const auto r = testing::run_process(argv);
+    EXPECT_EQ(r.exit_code, 1) << folder_too << ": " << r.err;
+    EXPECT_NE(r.err.find("arbor selfplay: error: " + db), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("attempt to write a readonly database"), std::string::npos) << r.err;
+    fs::permissions(dir.path(), fs::perms::owner_all, fs::perm_options::add);
+    fs::permissions(db, fs::perms::owner_write, fs::perm_options::add);
+    EXPECT_TRUE(intact(db));
+    EXPECT_EQ(open_store(db, false)->game_count(), 3);
+  }
+}
+
 // `arbor train` killed at random moments, some runs finishing first: each
 // generation is there whole (row, file, digest and its training log) or not
 // at all, and the loop carries on.

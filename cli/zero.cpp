@@ -121,6 +121,10 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
     if (auto best = newest_usable(store, start, true)) return std::move(*best);
     throw nn::NnError("no promoted generation of this run has a usable weight file");
   }
+  // Workers started at once on a new run would each make a generation 0;
+  // the first to hold the lock makes it, the others load it.
+  const RunLock lock(c.db);
+  if (store.best_model()) return best_or_new(store, c, start);
   if (!init_digest.empty()) {
     nn::LoadedNet init = nn::load_net(c.init_model);
     const PlaneShape p = start.plane_shape();

@@ -3,7 +3,13 @@
 // model generations with their checks.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -49,6 +55,30 @@ inline std::string models_dir(const std::string& db) {
   const std::filesystem::path p = std::filesystem::absolute(db);
   return (p.parent_path() / (p.stem().string() + "-models")).string();
 }
+
+// An exclusive lock on the run (a file beside its nets) for as long as
+// the object lives: what one process checks and then writes, no other
+// process does in between.
+class RunLock {
+ public:
+  explicit RunLock(const std::string& db) {
+    const std::string dir = models_dir(db);
+    std::filesystem::create_directories(dir);
+    const std::string path = (std::filesystem::path(dir) / ".lock").string();
+    fd_ = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0) {
+      const std::string why = std::strerror(errno);
+      if (fd_ >= 0) ::close(fd_);
+      throw selfplay::StoreError(path + ": cannot lock the run: " + why);
+    }
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 inline std::string file_digest(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

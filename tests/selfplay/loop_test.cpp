@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <future>
 
 #include "engine/batching_evaluator.h"
 #include "engine/mcts.h"
@@ -226,6 +227,30 @@ TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
   EXPECT_EQ(open_store(db, false)->game_count(), 4);
+}
+
+// Workers started together on a new run: one makes generation 0, the
+// others load it (it used to be made twice, and all but one worker failed
+// on the duplicate or on a file written over by another seed's weights).
+TEST(Loop, WorkersStartingANewRunAtOnceShareOneGenerationZero) {
+  for (int round = 0; round < 3; ++round) {
+    testing::TempDir dir;
+    const std::string db = dir.file("run.sqlite");
+    std::vector<std::future<testing::ProcessResult>> workers;
+    for (int w = 0; w < 3; ++w)
+      workers.push_back(std::async(std::launch::async, [&db, w] {
+        return testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "1", "--seed",
+                                     std::to_string(w + 1)});
+      }));
+    for (auto& w : workers) {
+      const auto r = w.get();
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    auto store = open_store(db, false);
+    EXPECT_EQ(store->models().size(), 1u);
+    EXPECT_EQ(store->game_count(), 3);
+    EXPECT_NO_THROW(nn::load_net(store->models()[0].path));
+  }
 }
 
 // A run started with a relative --db goes on from another directory: the

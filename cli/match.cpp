@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include "cli/command.h"
 #include "cli/match_stats.h"
@@ -301,13 +302,22 @@ class ResultStore {
     if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
       throw ConfigError("db: cannot open " + path + ": " + sqlite3_errmsg(db_));
     sqlite3_busy_timeout(db_, 10000);
-    exec("PRAGMA journal_mode=WAL");
-    exec(
-        "CREATE TABLE IF NOT EXISTS match_games (id INTEGER PRIMARY KEY, created TEXT DEFAULT "
-        "CURRENT_TIMESTAMP, "
-        "black TEXT, white TEXT, size INTEGER, komi REAL, result TEXT, winner TEXT, reason TEXT, "
-        "moves INTEGER, "
-        "black_seconds REAL, white_seconds REAL, sgf TEXT)");
+    // Matches started at once on a new file (a tournament's pairs) race to
+    // set it up, and SQLite reports the loser BUSY at once, without waiting.
+    for (int attempt = 0;; ++attempt) {
+      try {
+        exec("PRAGMA journal_mode=WAL");
+        exec(
+            "CREATE TABLE IF NOT EXISTS match_games (id INTEGER PRIMARY KEY, created TEXT DEFAULT "
+            "CURRENT_TIMESTAMP, black TEXT, white TEXT, size INTEGER, komi REAL, result TEXT, "
+            "winner TEXT, reason TEXT, moves INTEGER, black_seconds REAL, white_seconds REAL, "
+            "sgf TEXT)");
+        break;
+      } catch (const ConfigError&) {
+        if (attempt >= 200 || (sqlite3_errcode(db_) & 0xff) != SQLITE_BUSY) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
   }
   ~ResultStore() { sqlite3_close(db_); }
   void add(const std::string& black, const std::string& white, const MatchConfig& cfg,

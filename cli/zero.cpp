@@ -50,6 +50,7 @@ struct ZeroConfig {
   std::string optimizer = "sgd";
   double lr = 0.02;
   double l2 = 1e-4;
+  double value_weight = 1.0;
   // gating
   int gate_games = 20;
   int gate_visits = 50;
@@ -94,6 +95,9 @@ void add_train(Options& o, ZeroConfig& c) {
   o.add("optimizer", &c.optimizer, "Optimizer", {"sgd", "adam"});
   o.add("lr", &c.lr, "Learning rate", 1e-8, 10.0);
   o.add("l2", &c.l2, "L2 coefficient c", 0.0, 1.0);
+  o.add("value-weight", &c.value_weight,
+        "Weight of the value loss (below 1 against over-fitting the few results of a small run)",
+        0.0, 100.0);
 }
 void add_gate(Options& o, ZeroConfig& c) {
   o.add("gate-games", &c.gate_games, "Gating games (colours alternate)", 2, 100000);
@@ -220,6 +224,7 @@ int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   tc.batch = c.batch;
   tc.window = c.window;
   tc.l2 = c.l2;
+  tc.value_weight = static_cast<float>(c.value_weight);
   Rng rng(static_cast<std::uint64_t>(c.seed) * 7919 + static_cast<std::uint64_t>(opt.steps()));
   const selfplay::TrainReport r =
       selfplay::train(start, store, *latest.net.net, opt, tc, rng, latest.row.id);

@@ -109,7 +109,8 @@ std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
   return cli::open_run(c.db, c.game);
 }
 
-// The best usable model, making generation 0 (fresh weights) on a new run.
+// The best usable model, making generation 0 on a new run (fresh weights,
+// or a copy of --init-model).
 template <Game S>
 LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   if (!c.init_model.empty() && !std::filesystem::is_regular_file(c.init_model))

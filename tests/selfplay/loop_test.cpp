@@ -273,6 +273,15 @@ bool intact(const std::string& db) {
   return check.step() && check.text(0) == "ok";
 }
 
+// Games whose sample count disagrees with the samples stored for them.
+std::int64_t games_with_wrong_samples(const std::string& db) {
+  Database d(db, false);
+  Statement bad(d.handle(),
+                "SELECT count(*) FROM games g WHERE g.samples != (SELECT count(*) FROM samples s "
+                "WHERE s.game = g.id)");
+  return bad.step() ? bad.integer(0) : -1;
+}
+
 // Runs `arbor args...` (output dropped), sends SIGKILL after `us`
 // microseconds, and returns the wait status: killed, or exited if it
 // finished first.
@@ -315,12 +324,7 @@ TEST(Loop, KilledSelfplayLeavesWholeGamesAndTheRunResumes) {
                                     min_us + static_cast<int>(rng.uniform(spread_us)));
     ASSERT_TRUE(WIFSIGNALED(status)) << status;
     ASSERT_TRUE(intact(db));
-    Database d(db, false);
-    Statement bad(d.handle(),
-                  "SELECT count(*) FROM games g WHERE g.samples != (SELECT count(*) FROM samples s "
-                  "WHERE s.game = g.id)");
-    ASSERT_TRUE(bad.step());
-    ASSERT_EQ(bad.integer(0), 0) << "a game with missing or extra samples";
+    ASSERT_EQ(games_with_wrong_samples(db), 0) << "a game with missing or extra samples";
   }
   EXPECT_GT(open_store(db, false)->game_count(), 2 + rounds / 2);
   const auto train = testing::run_process({ARBOR_BINARY, "train", "--db", db, "--steps", "3"});
@@ -346,12 +350,7 @@ TEST(Loop, AFullDiskStopsSelfplayWithAClearErrorAndLosesNothing) {
   EXPECT_NE(full.err.find("arbor selfplay: error: " + db), std::string::npos) << full.err;
   EXPECT_NE(full.err.find("a write to the file failed"), std::string::npos) << full.err;
   ASSERT_TRUE(intact(db));
-  Database d(db, false);
-  Statement bad(d.handle(),
-                "SELECT count(*) FROM games g WHERE g.samples != (SELECT count(*) FROM samples s "
-                "WHERE s.game = g.id)");
-  ASSERT_TRUE(bad.step());
-  EXPECT_EQ(bad.integer(0), 0) << "a game with missing or extra samples";
+  EXPECT_EQ(games_with_wrong_samples(db), 0) << "a game with missing or extra samples";
   const std::int64_t games = open_store(db, false)->game_count();
   EXPECT_GE(games, 10);
   const auto again = testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "3"});

@@ -19,7 +19,7 @@ namespace arbor::cli {
 
 namespace {
 
-// Visits a move of the default Zero player: about a second on one core.
+// Visits a move of the default Zero player when --playouts is not given.
 constexpr int kDefaultZeroVisits = 800;
 
 struct GtpCommandConfig {

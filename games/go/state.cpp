@@ -78,6 +78,18 @@ void State::legal_actions(ActionList& out) const {
   out.push_back(pass_action());
 }
 
+void State::search_actions(ActionList& out) const {
+  out.clear();
+  if (is_terminal()) return;
+  for (int r = 0; r < size(); ++r)
+    for (int c = 0; c < size(); ++c) {
+      const Point p = board_.point(r, c);
+      if (is_legal_move(to_move_, p) && !board_.is_true_eye(p, to_move_))
+        out.push_back(r * size() + c);
+    }
+  out.push_back(pass_action());
+}
+
 bool State::is_legal(Action a) const {
   if (a < 0 || a >= num_actions() || is_terminal()) return false;
   return is_legal_move(to_move_, point_of(a));

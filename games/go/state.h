@@ -58,6 +58,11 @@ class State : public PerfectInformation<State> {
   // --- the Game concept
   int to_move() const { return to_move_ == kBlack ? 0 : 1; }
   void legal_actions(ActionList& out) const;
+  // The moves a tree search expands: the legal ones less those that fill a
+  // single-point true eye of the mover's own (see fills_own_eye). A net never
+  // meets such positions in self-play, and without this rule it fills its
+  // own eyes in cleanup play after a disputed end until the group dies.
+  void search_actions(ActionList& out) const;
   bool is_legal(Action a) const;
   void apply(Action a);
   bool is_terminal() const { return resigned_ != kEmpty || passes_ >= 2 || ply_ >= max_plies(); }

@@ -256,7 +256,9 @@ TEST(Learns, DqnOnCartPole) {
 
 TEST(Learns, PolicyGradientsOnCartPole) {
   PolicyGradientConfig ppo_cfg;
-  ppo_cfg.total_steps = budget(40000);
+  // The RL Zoo's budget for PPO on CartPole. At 40,000 steps seed 1 learnt or
+  // not by the float rounding of the machine's vector width (142 with AVX2).
+  ppo_cfg.total_steps = budget(100000);
   ppo_cfg.n_steps = 32;
   ppo_cfg.minibatch = 256;
   ppo_cfg.epochs = 10;

@@ -32,6 +32,31 @@ TEST(GoBoard, EyesInTheCornerOnTheEdgeAndInTheMiddle) {
   EXPECT_FALSE(b.is_true_eye(vertex(s, "C2"), kBlack));  // C1 is White: not surrounded
 }
 
+TEST(GoState, SearchLeavesOutOnlyTheMoversOwnTrueEyes) {
+  // The position above: every empty point but C2 is a true eye of Black's,
+  // legal to fill since the group keeps its other liberties; C2 captures C1.
+  auto s = go_position({
+      ".X.X.",
+      "XXXXX",
+      "X.X.X",
+      "XX.XX",
+      ".XOX.",
+  });
+  auto names = [&](auto&& list) {
+    ActionList out;
+    list(out);
+    std::vector<std::string> v;
+    for (const Action a : out) v.push_back(s.action_to_string(a));
+    return v;
+  };
+  EXPECT_EQ(names([&](ActionList& o) { s.legal_actions(o); }),
+            (std::vector<std::string>{"A5", "C5", "E5", "B3", "D3", "C2", "A1", "E1", "pass"}));
+  EXPECT_EQ(names([&](ActionList& o) { s.search_actions(o); }),
+            (std::vector<std::string>{"C2", "pass"}));
+  s.set_to_move(kWhite);  // for White each point but C2 is suicide, and C2 too
+  EXPECT_EQ(names([&](ActionList& o) { s.search_actions(o); }), (std::vector<std::string>{"pass"}));
+}
+
 TEST(GoBoard, DiagonalRuleForEyes) {
   // The middle point C3: one enemy diagonal is allowed, two are not; on the
   // edge (C1) and in the corner (A1) none is.

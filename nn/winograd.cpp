@@ -12,6 +12,16 @@
 namespace arbor::nn {
 namespace {
 
+// The target's vector width in floats and the accumulator vectors one GEMM
+// row can keep in registers beside the others (32 zmm, 16 ymm or 16 xmm).
+#if defined(__AVX512F__)
+constexpr int kVecFloats = 16, kBlockVecs = 4;
+#elif defined(__AVX__)
+constexpr int kVecFloats = 8, kBlockVecs = 2;
+#else
+constexpr int kVecFloats = 4, kBlockVecs = 2;
+#endif
+
 // Interpolation points (the last one, infinity, is implicit). Small points
 // with reciprocals keep the fp32 error near that of direct convolution.
 template <int M>
@@ -190,19 +200,24 @@ namespace {
 
 // A register-blocked product for the Winograd GEMMs, which are small (a few
 // dozen rows by 64 x 64): out[rows][n] = v[rows][k] u[k][n], n a multiple of
-// 16. Rows come R at a time, columns 64 at a time, all accumulators in
-// vector registers; no packing, unlike a general GEMM, because u (one
-// layer's transformed weights at one position) already sits in cache in
-// exactly the order the loop reads it.
-using Vec16 = float __attribute__((vector_size(64)));
+// 16. Rows come R at a time and columns kBlockCols at a time, with every
+// accumulator in a vector register; no packing, unlike a general GEMM,
+// because u (one layer's transformed weights at one position) already sits
+// in cache in exactly the order the loop reads it. The block follows the
+// target's registers (6 x 4 zmm with AVX-512, 6 x 2 ymm with AVX, 6 x 2 xmm
+// otherwise): a block too big for them spills every accumulator to memory on
+// every step (the AVX-512 block ran 5.6 times slower on an AVX2 CPU).
+constexpr int kBlockCols = kVecFloats * kBlockVecs;
+static_assert(16 % kVecFloats == 0, "n, a multiple of 16, must split into whole vectors");
+using Vec = float __attribute__((vector_size(kVecFloats * sizeof(float))));
 
 template <int R, int NV>
 void gemm_block(const float* v, const float* u, float* out, int k, int n) {
-  Vec16 acc[R][NV] = {};
+  Vec acc[R][NV] = {};
   for (int kk = 0; kk < k; ++kk) {
-    Vec16 b[NV];
+    Vec b[NV];
     for (int j = 0; j < NV; ++j)
-      std::memcpy(&b[j], u + static_cast<std::size_t>(kk) * n + 16 * j, sizeof(Vec16));
+      std::memcpy(&b[j], u + static_cast<std::size_t>(kk) * n + kVecFloats * j, sizeof(Vec));
     for (int i = 0; i < R; ++i) {
       const float a = v[static_cast<std::size_t>(i) * k + kk];
       for (int j = 0; j < NV; ++j) acc[i][j] += a * b[j];
@@ -210,14 +225,14 @@ void gemm_block(const float* v, const float* u, float* out, int k, int n) {
   }
   for (int i = 0; i < R; ++i)
     for (int j = 0; j < NV; ++j)
-      std::memcpy(out + static_cast<std::size_t>(i) * n + 16 * j, &acc[i][j], sizeof(Vec16));
+      std::memcpy(out + static_cast<std::size_t>(i) * n + kVecFloats * j, &acc[i][j], sizeof(Vec));
 }
 
 template <int R>
 void gemm_rows(const float* v, const float* u, float* out, int k, int n) {
   int c = 0;
-  for (; c + 64 <= n; c += 64) gemm_block<R, 4>(v, u + c, out + c, k, n);
-  for (; c < n; c += 16) gemm_block<R, 1>(v, u + c, out + c, k, n);
+  for (; c + kBlockCols <= n; c += kBlockCols) gemm_block<R, kBlockVecs>(v, u + c, out + c, k, n);
+  for (; c < n; c += kVecFloats) gemm_block<R, 1>(v, u + c, out + c, k, n);
 }
 
 void small_gemm(const float* v, const float* u, float* out, int rows, int k, int n) {
@@ -282,8 +297,9 @@ void Conv3x3<T>::multiply(int tiles) const {
 namespace {
 
 // The transforms run on blocks of kLanes channels with the tile held in
-// fixed-size arrays, so that the compiler keeps them in vector registers.
-constexpr int kLanes = 16;
+// fixed-size arrays, so that the compiler keeps them in vector registers;
+// one vector a block (16 lanes on an AVX2 CPU ran 1.6 times slower).
+constexpr int kLanes = kVecFloats;
 
 template <class T, int M, int L>
 void input_tile(const T* const* src, T* v, std::size_t xi_stride) {

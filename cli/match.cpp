@@ -6,15 +6,12 @@
 // Go games end by two passes (then dead stones are settled as below),
 // resignation or the move cap, and are scored by area; gomoku games by five
 // in a row or a full board.
-#include <sqlite3.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <thread>
 
 #include "cli/command.h"
 #include "cli/match_stats.h"
@@ -25,6 +22,7 @@
 #include "gtp/gomocup_client.h"
 #include "gtp/gtp_client.h"
 #include "gtp/sgf.h"
+#include "selfplay/sqlite.h"
 
 namespace arbor::cli {
 
@@ -295,67 +293,60 @@ class GomokuMatch {
   MatchConfig cfg_;
 };
 
-// The results table in SQLite; one transaction per game.
+// The results table in SQLite; one transaction per game. Store errors are
+// reported as "db: ..." configuration errors, as a bad --db path is.
 class ResultStore {
  public:
-  explicit ResultStore(const std::string& path) {
-    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
-      throw ConfigError("db: cannot open " + path + ": " + sqlite3_errmsg(db_));
-    sqlite3_busy_timeout(db_, 10000);
-    // Matches started at once on a new file (a tournament's pairs) race to
-    // set it up, and SQLite reports the loser BUSY at once, without waiting.
-    for (int attempt = 0;; ++attempt) {
-      try {
-        exec("PRAGMA journal_mode=WAL");
-        exec(
+  explicit ResultStore(const std::string& path) : db_(open(path)) {
+    guarded([&] {
+      db_->write([&] {
+        db_->exec(
             "CREATE TABLE IF NOT EXISTS match_games (id INTEGER PRIMARY KEY, created TEXT DEFAULT "
             "CURRENT_TIMESTAMP, black TEXT, white TEXT, size INTEGER, komi REAL, result TEXT, "
             "winner TEXT, reason TEXT, moves INTEGER, black_seconds REAL, white_seconds REAL, "
             "sgf TEXT)");
-        break;
-      } catch (const ConfigError&) {
-        if (attempt >= 200 || (sqlite3_errcode(db_) & 0xff) != SQLITE_BUSY) throw;
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-    }
+      });
+    });
   }
-  ~ResultStore() { sqlite3_close(db_); }
   void add(const std::string& black, const std::string& white, const MatchConfig& cfg,
            const GameResult& g, const std::string& winner, double black_s, double white_s) {
-    sqlite3_stmt* st = nullptr;
-    const char* sql =
-        "INSERT INTO match_games (black, white, size, komi, result, winner, reason, moves, "
-        "black_seconds, "
-        "white_seconds, sgf) VALUES (?,?,?,?,?,?,?,?,?,?,?)";
-    if (sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK)
-      throw ConfigError(std::string("db: ") + sqlite3_errmsg(db_));
-    sqlite3_bind_text(st, 1, black.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 2, white.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_int(st, 3, cfg.size);
-    sqlite3_bind_double(st, 4, cfg.komi);
-    sqlite3_bind_text(st, 5, g.result.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 6, winner.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 7, g.reason.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_int(st, 8, g.moves);
-    sqlite3_bind_double(st, 9, black_s);
-    sqlite3_bind_double(st, 10, white_s);
-    sqlite3_bind_text(st, 11, g.sgf.c_str(), -1, SQLITE_TRANSIENT);
-    const int rc = sqlite3_step(st);
-    sqlite3_finalize(st);
-    if (rc != SQLITE_DONE)
-      throw ConfigError(std::string("db: cannot record the game: ") + sqlite3_errmsg(db_));
+    guarded([&] {
+      db_->write([&] {
+        selfplay::Statement st(db_->handle(),
+                               "INSERT INTO match_games (black, white, size, komi, result, winner, "
+                               "reason, moves, black_seconds, white_seconds, sgf) "
+                               "VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+        st.bind(1, black)
+            .bind(2, white)
+            .bind(3, std::int64_t{cfg.size})
+            .bind(4, double{cfg.komi})
+            .bind(5, g.result)
+            .bind(6, winner)
+            .bind(7, g.reason)
+            .bind(8, std::int64_t{g.moves})
+            .bind(9, black_s)
+            .bind(10, white_s)
+            .bind(11, g.sgf)
+            .step();
+      });
+    });
   }
 
  private:
-  void exec(const char* sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-      const std::string msg = err ? err : "unknown";
-      sqlite3_free(err);
-      throw ConfigError(std::string("db: ") + msg);
+  template <class F>
+  static void guarded(F&& f) {
+    try {
+      f();
+    } catch (const selfplay::StoreError& e) {
+      throw ConfigError(std::string("db: ") + e.what());
     }
   }
-  sqlite3* db_ = nullptr;
+  static std::unique_ptr<selfplay::Database> open(const std::string& path) {
+    std::unique_ptr<selfplay::Database> db;
+    guarded([&] { db = std::make_unique<selfplay::Database>(path, true); });
+    return db;
+  }
+  std::unique_ptr<selfplay::Database> db_;
 };
 
 int run_match(MatchConfig cfg) {

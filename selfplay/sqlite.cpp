@@ -110,7 +110,16 @@ Database::Database(const std::string& path, bool create) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 30000);
   try {
-    exec("PRAGMA journal_mode=WAL");
+    // Processes opening a new file at once (a tournament's first matches,
+    // workers of a new run) race to switch it to WAL, and SQLite reports
+    // the loser BUSY at once, without the busy timeout.
+    for (int attempt = 0;; ++attempt) {
+      const int rc = sqlite3_exec(db_, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr);
+      if (rc == SQLITE_OK) break;
+      if (((rc & 0xff) != SQLITE_BUSY && (rc & 0xff) != SQLITE_LOCKED) || attempt >= 200)
+        throw_sqlite(db_, "cannot set the journal mode");
+      std::this_thread::sleep_for(std::chrono::milliseconds(5 + 5 * std::min(attempt, 40)));
+    }
     exec("PRAGMA synchronous=NORMAL");
     exec("PRAGMA foreign_keys=ON");
   } catch (...) {

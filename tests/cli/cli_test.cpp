@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "tests/support/process.h"
@@ -252,6 +253,25 @@ TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
   const auto rows = run_process({"/usr/bin/sqlite3", dir.file("results.sqlite"),
                                  "select count(*), min(moves) > 0 from match_games"});
   EXPECT_EQ(rows.out, "1|1\n") << rows.err;
+}
+
+TEST(Cli, MatchWithAResultsFileItCannotUseIsAClearErrorAndTouchesNothing) {
+  testing::TempDir dir;
+  const std::string text = "these are someone's notes, not a database\n";
+  std::ofstream(dir.file("notes.txt")) << text;
+  const std::string engine = kArbor + " gtp --engine uct --playouts 10";
+  for (const auto& [db, says] :
+       {std::pair{dir.file("notes.txt"), std::string("file is not a database")},
+        std::pair{dir.file("missing/results.sqlite"), std::string("cannot open the database")}}) {
+    const auto r = run_process({kArbor, "match", "--black", engine, "--white", engine, "--games",
+                                "1", "--size", "5", "--db", db});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("arbor match: error: db: " + db), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("game 1/1"), std::string::npos) << "played without a results file";
+  }
+  std::ifstream in(dir.file("notes.txt"));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), text);
 }
 
 TEST(Cli, MatchEnginesThatFailLoseTheirGamesAndTheMatchGoesOn) {

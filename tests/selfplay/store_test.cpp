@@ -180,6 +180,39 @@ TEST(Store, ConcurrentWritersAndAReaderNeverFail) {
   EXPECT_EQ(open_store(path, false)->game_count(), 120);
 }
 
+TEST(Store, ConnectionsOpeningANewFileAtOnceAllSucceed) {
+  // A tournament's first matches, or the workers of a new run, open a file
+  // that does not exist yet at the same moment; each switches it to WAL.
+  testing::TempDir dir;
+  std::atomic<int> failures{0};
+  for (int round = 0; round < 20; ++round) {
+    const std::string path = dir.file("new" + std::to_string(round) + ".sqlite");
+    std::atomic<int> ready{0};
+    std::vector<std::thread> threads;
+    for (int w = 0; w < 4; ++w)
+      threads.emplace_back([&, w] {
+        ++ready;
+        while (ready.load() < 4) std::this_thread::yield();
+        try {
+          Database db(path, true);
+          db.write([&] {
+            db.exec("CREATE TABLE IF NOT EXISTS t (w INTEGER)");
+            db.exec("INSERT INTO t VALUES (" + std::to_string(w) + ")");
+          });
+        } catch (const std::exception& e) {
+          ADD_FAILURE() << "round " << round << ": " << e.what();
+          ++failures;
+        }
+      });
+    for (auto& t : threads) t.join();
+    Database db(path, false);
+    Statement count(db.handle(), "SELECT count(DISTINCT w) FROM t");
+    ASSERT_TRUE(count.step());
+    EXPECT_EQ(count.integer(0), 4) << "round " << round;
+  }
+  EXPECT_EQ(failures.load(), 0);
+}
+
 // What a killed writer may leave: whole games only.
 void expect_consistent(const std::string& path, std::int64_t* games_out) {
   Database db(path, false);

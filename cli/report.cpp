@@ -68,6 +68,14 @@ std::string score_text(const Score& s) {
          ")";
 }
 
+std::string write_page(const std::filesystem::path& dir, const std::string& text) {
+  const std::string page = (dir / "report.md").string();
+  std::ofstream f(page, std::ios::trunc);
+  f << text;
+  if (!f.flush()) throw selfplay::StoreError(page + ": cannot write the report");
+  return page;
+}
+
 template <Game S>
 std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const ReportConfig& c,
                    const S& start) {
@@ -126,6 +134,11 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
   }
 
   // Strength: each measured generation against the first and against UCT.
+  if (c.games == 0) {
+    md << "## Strength\n\nNot measured (0 games a pairing asked for).\n";
+    std::filesystem::remove(dir / "strength.svg");  // a stale chart would pass for this run's
+    return write_page(dir, md.str());
+  }
   std::vector<std::pair<int, nn::LoadedNet>> nets;
   for (std::size_t i : spread(models.size(), c.max_generations)) {
     try {
@@ -188,12 +201,7 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
   strength.y_high = 1;
   strength.series = {vs_first, vs_uct};
   write_svg((dir / "strength.svg").string(), strength);
-
-  const std::string page = (dir / "report.md").string();
-  std::ofstream f(page, std::ios::trunc);
-  f << md.str();
-  if (!f.flush()) throw selfplay::StoreError(page + ": cannot write the report");
-  return page;
+  return write_page(dir, md.str());
 }
 
 }  // namespace

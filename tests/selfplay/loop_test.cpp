@@ -481,6 +481,19 @@ TEST(Loop, HoursLimitStopsTheLoopAndTheReportIsWritten) {
                                            "--uct-playouts", "50", "--out", dir.file("r2")});
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_TRUE(std::filesystem::exists(dir.file("r2") + "/strength.svg"));
+  // With no games asked for, the page says the strength was not measured
+  // (not a 0% score) and the earlier chart does not stay as if it were new.
+  const auto none = testing::run_process(
+      {ARBOR_BINARY, "report", "--db", db, "--games", "0", "--out", dir.file("r2")});
+  EXPECT_EQ(none.exit_code, 0) << none.err;
+  std::ifstream none_page(dir.file("r2") + "/report.md");
+  const std::string none_text((std::istreambuf_iterator<char>(none_page)),
+                              std::istreambuf_iterator<char>());
+  EXPECT_NE(none_text.find("Not measured"), std::string::npos) << none_text;
+  EXPECT_EQ(none_text.find("0.0%"), std::string::npos) << none_text;
+  EXPECT_NE(none_text.find("| 1 | 0 |"), std::string::npos) << none_text;  // the gates stay
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r2") + "/strength.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("r2") + "/loss.svg"));
   const auto missing =
       testing::run_process({ARBOR_BINARY, "report", "--db", dir.file("no.sqlite")});
   EXPECT_EQ(missing.exit_code, 1);

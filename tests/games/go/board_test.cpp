@@ -14,14 +14,20 @@ using go::kWhite;
 using testing::go_position;
 using testing::vertex;
 
-TEST(GoBoard, EyesInTheCornerOnTheEdgeAndInTheMiddle) {
-  auto s = go_position({
+// Black's eyes in the corner (A5, A1, E1), on the edge (C5, E5) and in the
+// middle (B3, D3); C2 is not an eye, White's C1 sits below it.
+go::State eyes_position() {
+  return go_position({
       ".X.X.",
       "XXXXX",
       "X.X.X",
       "XX.XX",
       ".XOX.",
   });
+}
+
+TEST(GoBoard, EyesInTheCornerOnTheEdgeAndInTheMiddle) {
+  auto s = eyes_position();
   const auto& b = s.board();
   EXPECT_TRUE(b.is_true_eye(vertex(s, "A5"), kBlack));   // corner
   EXPECT_TRUE(b.is_true_eye(vertex(s, "C5"), kBlack));   // edge
@@ -33,15 +39,9 @@ TEST(GoBoard, EyesInTheCornerOnTheEdgeAndInTheMiddle) {
 }
 
 TEST(GoState, SearchLeavesOutOnlyTheMoversOwnTrueEyes) {
-  // The position above: every empty point but C2 is a true eye of Black's,
-  // legal to fill since the group keeps its other liberties; C2 captures C1.
-  auto s = go_position({
-      ".X.X.",
-      "XXXXX",
-      "X.X.X",
-      "XX.XX",
-      ".XOX.",
-  });
+  // Every empty point but C2 is a true eye of Black's, legal to fill since
+  // the group keeps its other liberties; C2 captures C1.
+  auto s = eyes_position();
   auto names = [&](auto&& list) {
     ActionList out;
     list(out);

@@ -209,7 +209,7 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
 std::string write_report(const ReportConfig& c) {
   if (c.db.empty()) throw ConfigError("db: a store file is required");
   if (!std::filesystem::exists(c.db)) throw selfplay::StoreError(c.db + ": no such store");
-  auto store = selfplay::open_store(c.db, false);
+  auto store = selfplay::open_store_read_only(c.db);
   const auto run = store->run();
   if (!run) throw selfplay::StoreError(c.db + ": the store holds no run yet");
   const auto choice = parse_rules(run->game, run->rules);

@@ -1,7 +1,9 @@
 #include "selfplay/sqlite.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <thread>
 
 namespace arbor::selfplay {
@@ -98,17 +100,67 @@ std::string Statement::blob(int c) const {
 }
 bool Statement::is_null(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
 
-Database::Database(const std::string& path, bool create) : path_(path) {
-  const int flags =
-      SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0) | SQLITE_OPEN_FULLMUTEX;
-  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+void Database::open(const std::string& name, int flags) {
+  if (sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
     const std::string msg =
-        path + ": cannot open the database: " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
+        path_ + ": cannot open the database: " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
     sqlite3_close(db_);
     db_ = nullptr;
     throw StoreError(msg);
   }
   sqlite3_busy_timeout(db_, 30000);
+}
+
+namespace {
+
+// A path as a file: URI, with the characters a URI gives meaning escaped.
+std::string file_uri(const std::string& path, const char* query) {
+  std::string uri = "file:";
+  for (const char ch : path) {
+    if (ch == '?' || ch == '#' || ch == '%') {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", static_cast<unsigned char>(ch));
+      uri += buf;
+    } else {
+      uri += ch;
+    }
+  }
+  return uri + "?" + query;
+}
+
+}  // namespace
+
+Database::Database(const std::string& path, ReadOnly) : path_(path) {
+  open(file_uri(path, "mode=ro"), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+  // The first read of a WAL file opens its index, which fails when the
+  // index does not exist and cannot be made (a read-only folder); nobody
+  // can be writing such a file, so it is read as immutable.
+  const int rc = sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
+  if (rc == SQLITE_OK) return;
+  const int primary = rc & 0xff;
+  if (primary != SQLITE_CANTOPEN && primary != SQLITE_READONLY) {
+    const std::string msg = path_ + ": cannot read the database: " + sqlite3_errmsg(db_);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StoreError(msg);
+  }
+  sqlite3_close(db_);
+  db_ = nullptr;
+  // Immutable reading skips the write-ahead log: if one was left with
+  // transactions in it (its last writer killed), they would silently be
+  // missing, so that case is an error instead.
+  std::error_code ec;
+  const auto wal = std::filesystem::file_size(path + "-wal", ec);
+  if (!ec && wal > 0)
+    throw StoreError(path +
+                     ": cannot be read here: its write-ahead log holds transactions that "
+                     "only a connection allowed to write to the folder can read (open it once "
+                     "where it can be written)");
+  open(file_uri(path, "mode=ro&immutable=1"), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+}
+
+Database::Database(const std::string& path, bool create) : path_(path) {
+  open(path, SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0));
   try {
     // Processes opening a new file at once (a tournament's first matches,
     // workers of a new run) race to switch it to WAL, and SQLite reports

@@ -51,6 +51,11 @@ class Database {
   // Opens (creating if asked) with WAL, synchronous=NORMAL and a busy
   // timeout, so that concurrent writers queue rather than fail.
   Database(const std::string& path, bool create);
+  // Opens for reading only, changing nothing: a store on read-only media or
+  // in a folder the user may not write to (where SQLite cannot make the WAL
+  // index beside it, the file is read as immutable).
+  struct ReadOnly {};
+  Database(const std::string& path, ReadOnly);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -67,6 +72,7 @@ class Database {
 
  private:
   void begin_immediate();
+  void open(const std::string& name, int flags);
   sqlite3* db_ = nullptr;
   std::string path_;
 };

@@ -84,6 +84,18 @@ const char* const kSchema[] = {
 class SqliteStore final : public Store {
  public:
   SqliteStore(const std::string& path, bool create) : db_(path, create) { migrate(); }
+  SqliteStore(const std::string& path, Database::ReadOnly) : db_(path, Database::ReadOnly{}) {
+    int version = 0;
+    try {
+      Statement get(db_.handle(), "SELECT value FROM meta WHERE key = 'schema_version'");
+      if (get.step()) version = std::stoi(get.text(0));
+    } catch (const StoreError&) {  // no meta table: not a store, or an empty one
+    }
+    if (version != kSchemaVersion)
+      throw StoreError(db_.path() + ": opened read-only, and its schema version " +
+                       std::to_string(version) + " is not this build's (" +
+                       std::to_string(kSchemaVersion) + "); open it once where it can be written");
+  }
 
   std::optional<RunInfo> run() override {
     std::lock_guard lock(mutex_);
@@ -448,6 +460,12 @@ std::unique_ptr<Store> open_store(const std::string& location, bool create) {
   if (location.find("://") != std::string::npos)
     throw StoreError(location + ": only SQLite files are supported as stores for now");
   return std::make_unique<SqliteStore>(location, create);
+}
+
+std::unique_ptr<Store> open_store_read_only(const std::string& location) {
+  if (location.find("://") != std::string::npos)
+    throw StoreError(location + ": only SQLite files are supported as stores for now");
+  return std::make_unique<SqliteStore>(location, Database::ReadOnly{});
 }
 
 }  // namespace arbor::selfplay

@@ -143,6 +143,10 @@ class Store {
 // "run.sqlite" (any path): the SQLite backend. Creates the file and schema
 // if `create`, migrates an older schema, refuses a newer one.
 std::unique_ptr<Store> open_store(const std::string& location, bool create = true);
+// For readers that change nothing (`arbor report`): works on a store the
+// user may not write to; every write through it fails. The schema must be
+// this build's, since it cannot be migrated.
+std::unique_ptr<Store> open_store_read_only(const std::string& location);
 
 // Sparse policies as blobs: u16 action, f32 probability, little-endian.
 std::string encode_policy(const std::vector<std::pair<int, float>>& policy);

@@ -25,6 +25,7 @@
 #include "nn/inference.h"
 #include "nn/loss.h"
 #include "nn/weight_file.h"
+#include "selfplay/sqlite.h"
 #include "selfplay/store.h"
 #include "tests/support/minimax.h"
 #include "tests/support/process.h"
@@ -359,17 +360,36 @@ TEST(Loop, AFullDiskStopsSelfplayWithAClearErrorAndLosesNothing) {
 }
 
 // A store its user may not write, the file alone or its folder too:
-// self-play stops with an error that says so, and the games stay. As root,
-// whom file modes do not stop, the worker runs as the user nobody.
+// self-play stops with an error that says so, and the games stay, while
+// `arbor report`, which only reads, still works. As root, whom file modes do
+// not stop, both run as the user nobody.
+constexpr uid_t kNobody = 65534;
+
+std::vector<std::string> as_nobody_if_root(std::vector<std::string> argv) {
+  if (geteuid() == 0)
+    argv.insert(argv.begin(),
+                {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"});
+  return argv;
+}
+
+// A folder anyone may write to, for what a command run as nobody writes.
+std::string open_folder(const testing::TempDir& dir) {
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::all);
+  return dir.path();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 TEST(Loop, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
-  constexpr uid_t kNobody = 65534;
+  namespace fs = std::filesystem;
   for (const bool folder_too : {false, true}) {
-    testing::TempDir dir;
+    testing::TempDir dir, out;
     const std::string db = dir.file("run.sqlite");
     ASSERT_EQ(
         testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "3"}).exit_code, 0);
-    std::vector<std::string> argv;
-    namespace fs = std::filesystem;
     fs::permissions(dir.path(), fs::perms::owner_all | fs::perms::group_read |
                                     fs::perms::group_exec | fs::perms::others_read |
                                     fs::perms::others_exec);
@@ -378,22 +398,55 @@ TEST(Loop, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
         ASSERT_EQ(chown(dir.path().c_str(), kNobody, kNobody), 0);
         ASSERT_EQ(chown(db.c_str(), kNobody, kNobody), 0);
       }
-      argv = {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"};
     } else if (folder_too) {
       fs::permissions(dir.path(), fs::perms::owner_write, fs::perm_options::remove);
     }
     fs::permissions(db, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
-    for (const std::string a : {ARBOR_BINARY, "selfplay", "--db", db.c_str(), "--games", "2"})
-      argv.push_back(a);
-    const auto r = testing::run_process(argv);
+    const auto r = testing::run_process(
+        as_nobody_if_root({ARBOR_BINARY, "selfplay", "--db", db, "--games", "2"}));
     EXPECT_EQ(r.exit_code, 1) << folder_too << ": " << r.err;
     EXPECT_NE(r.err.find("arbor selfplay: error: " + db), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("attempt to write a readonly database"), std::string::npos) << r.err;
+    const auto report = testing::run_process(as_nobody_if_root(
+        {ARBOR_BINARY, "report", "--db", db, "--games", "0", "--out", open_folder(out)}));
+    EXPECT_EQ(report.exit_code, 0) << folder_too << ": " << report.err;
+    EXPECT_NE(read_text(out.file("report.md")).find("3 self-play games"), std::string::npos)
+        << folder_too;
     fs::permissions(dir.path(), fs::perms::owner_all, fs::perm_options::add);
     fs::permissions(db, fs::perms::owner_write, fs::perm_options::add);
     EXPECT_TRUE(intact(db));
     EXPECT_EQ(open_store(db, false)->game_count(), 3);
   }
+}
+
+// A store copied, write-ahead log and all, into a folder its reader may
+// not write to, as a writer killed mid-run leaves it: the log's
+// transactions cannot be read there, and the report says so rather than
+// show the store without them.
+TEST(Loop, AReportOnAReadOnlyStoreWithAnUnreadLogSaysWhyItCannot) {
+  namespace fs = std::filesystem;
+  testing::TempDir dir, copy, out;
+  const std::string db = dir.file("run.sqlite");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "selfplay", "--db", db, "--games", "3"}).exit_code,
+            0);
+  {
+    Database live(db, false);  // open while copying: the log is not checkpointed away
+    live.exec("PRAGMA wal_autocheckpoint=0");
+    live.write([&] { live.exec("UPDATE games SET worker = 'copied' WHERE id = 1"); });
+    ASSERT_GT(fs::file_size(db + "-wal"), 0u);
+    fs::copy_file(db, copy.file("run.sqlite"));
+    fs::copy_file(db + "-wal", copy.file("run.sqlite-wal"));
+  }
+  fs::permissions(copy.path(), fs::perms::owner_read | fs::perms::owner_exec |
+                                   fs::perms::group_read | fs::perms::group_exec |
+                                   fs::perms::others_read | fs::perms::others_exec);
+  const auto r = testing::run_process(
+      as_nobody_if_root({ARBOR_BINARY, "report", "--db", copy.file("run.sqlite"), "--games", "0",
+                         "--out", open_folder(out)}));
+  fs::permissions(copy.path(), fs::perms::owner_all, fs::perm_options::add);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("its write-ahead log holds transactions"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out.file("report.md")));
 }
 
 // `arbor train` killed at random moments, some runs finishing first: each

@@ -113,6 +113,17 @@ void Database::open(const std::string& name, int flags) {
 
 namespace {
 
+// Runs sql, retrying with back-off while SQLite reports BUSY or LOCKED at
+// once, without waiting out the busy timeout.
+void exec_retrying_busy(sqlite3* db, const char* sql, const std::string& what) {
+  for (int attempt = 0;; ++attempt) {
+    const int rc = sqlite3_exec(db, sql, nullptr, nullptr, nullptr) & 0xff;
+    if (rc == SQLITE_OK) return;
+    if ((rc != SQLITE_BUSY && rc != SQLITE_LOCKED) || attempt >= 200) throw_sqlite(db, what);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5 + 5 * std::min(attempt, 40)));
+  }
+}
+
 // A path as a file: URI, with the characters a URI gives meaning escaped.
 std::string file_uri(const std::string& path, const char* query) {
   std::string uri = "file:";
@@ -165,13 +176,7 @@ Database::Database(const std::string& path, bool create) : path_(path) {
     // Processes opening a new file at once (a tournament's first matches,
     // workers of a new run) race to switch it to WAL, and SQLite reports
     // the loser BUSY at once, without the busy timeout.
-    for (int attempt = 0;; ++attempt) {
-      const int rc = sqlite3_exec(db_, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr);
-      if (rc == SQLITE_OK) break;
-      if (((rc & 0xff) != SQLITE_BUSY && (rc & 0xff) != SQLITE_LOCKED) || attempt >= 200)
-        throw_sqlite(db_, "cannot set the journal mode");
-      std::this_thread::sleep_for(std::chrono::milliseconds(5 + 5 * std::min(attempt, 40)));
-    }
+    exec_retrying_busy(db_, "PRAGMA journal_mode=WAL", "cannot set the journal mode");
     exec("PRAGMA synchronous=NORMAL");
     exec("PRAGMA foreign_keys=ON");
   } catch (...) {
@@ -195,15 +200,9 @@ void Database::exec(std::string_view sql) {
 }
 
 void Database::begin_immediate() {
-  // The busy timeout covers ordinary waits; this loop covers the cases
+  // The busy timeout covers ordinary waits; the retries cover the cases
   // where SQLite reports BUSY at once (a WAL snapshot that must be dropped).
-  for (int attempt = 0;; ++attempt) {
-    const int rc = sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
-    if (rc == SQLITE_OK) return;
-    if ((rc != SQLITE_BUSY && rc != SQLITE_LOCKED) || attempt >= 200)
-      throw_sqlite(db_, "cannot start a write");
-    std::this_thread::sleep_for(std::chrono::milliseconds(5 + 5 * std::min(attempt, 40)));
-  }
+  exec_retrying_busy(db_, "BEGIN IMMEDIATE", "cannot start a write");
 }
 
 }  // namespace arbor::selfplay

@@ -456,15 +456,22 @@ std::vector<std::pair<int, float>> decode_policy(const std::string& blob) {
   return out;
 }
 
-std::unique_ptr<Store> open_store(const std::string& location, bool create) {
+namespace {
+
+void require_sqlite_file(const std::string& location) {
   if (location.find("://") != std::string::npos)
     throw StoreError(location + ": only SQLite files are supported as stores for now");
+}
+
+}  // namespace
+
+std::unique_ptr<Store> open_store(const std::string& location, bool create) {
+  require_sqlite_file(location);
   return std::make_unique<SqliteStore>(location, create);
 }
 
 std::unique_ptr<Store> open_store_read_only(const std::string& location) {
-  if (location.find("://") != std::string::npos)
-    throw StoreError(location + ": only SQLite files are supported as stores for now");
+  require_sqlite_file(location);
   return std::make_unique<SqliteStore>(location, Database::ReadOnly{});
 }
 

@@ -79,15 +79,11 @@ void State::legal_actions(ActionList& out) const {
 }
 
 void State::search_actions(ActionList& out) const {
-  out.clear();
-  if (is_terminal()) return;
-  for (int r = 0; r < size(); ++r)
-    for (int c = 0; c < size(); ++c) {
-      const Point p = board_.point(r, c);
-      if (is_legal_move(to_move_, p) && !board_.is_true_eye(p, to_move_))
-        out.push_back(r * size() + c);
-    }
-  out.push_back(pass_action());
+  legal_actions(out);
+  std::size_t kept = 0;
+  for (const Action a : out)
+    if (!fills_own_eye(a)) out[kept++] = a;
+  out.resize(kept);
 }
 
 bool State::is_legal(Action a) const {

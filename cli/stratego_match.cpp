@@ -23,7 +23,9 @@ int positive_number(const std::string& spec, const std::string& key, const std::
 
 // KIND, KIND:PLAYOUTS, or KIND:key=value,key=value with the keys playouts,
 // deals (PIMC's determinizations), depth (playout plies before the
-// material value), rollout (captures or random) and c (UCB1's exploration).
+// material value), rollout (captures or random), c (UCB1's exploration) and
+// opponent (sighted or blind: whether SO-ISMCTS's opponent chooses knowing
+// the piece it moves).
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
                            stratego::State::Setups setups) {
   StrategoBotSettings s;
@@ -55,6 +57,10 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
           if (value != "captures" && value != "random")
             throw ConfigError("bot '" + spec + "': rollout is captures or random");
           s.informed_rollouts = value == "captures";
+        } else if (key == "opponent") {
+          if (value != "sighted" && value != "blind")
+            throw ConfigError("bot '" + spec + "': opponent is sighted or blind");
+          s.sighted_opponent = value == "sighted";
         } else if (key == "c") {
           try {
             s.c_uct = std::stod(value);
@@ -64,7 +70,7 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
           if (!(s.c_uct > 0)) throw ConfigError("bot '" + spec + "': c must be a positive number");
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
-                            "' (playouts, deals, depth, rollout, c)");
+                            "' (playouts, deals, depth, rollout, c, opponent)");
         }
         start = comma + 1;
       }

@@ -28,6 +28,7 @@ struct StrategoBotSettings {
   int rollout_depth = 20;         // plies before the material value
   bool informed_rollouts = true;  // the game's capture-first playout moves, or uniform ones
   double c_uct = 0;               // UCB1 exploration on values in [0, 1]; 0: the bot's own
+  bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
   // How the game's setups are drawn, which both sides know: the searchers
   // deal only armies such a setup can have placed.
   stratego::State::Setups setups = stratego::State::Setups::kUniform;
@@ -134,7 +135,7 @@ class IsmctsStrategoBot final : public StrategoBot {
       : s_(s),
         rng_(s.seed),
         search_(CutoffRolloutEvaluator<stratego::State>{s.rollout_depth, s.informed_rollouts},
-                s.c_uct > 0 ? s.c_uct : kIsmctsExploration) {}
+                s.c_uct > 0 ? s.c_uct : kIsmctsExploration, s.sighted_opponent) {}
   Action choose(const stratego::Observation& obs) override {
     const Deal<stratego::State> deal = [&obs, this](Rng& r) {
       return stratego::State::deal(obs, r, s_.setups);

@@ -70,6 +70,15 @@ concept HasPublicOutcome = requires(const S& s, Action a) {
   { s.public_outcome(a) } -> std::convertible_to<int>;
 };
 
+// What the mover knows of its own move that others may not see (Stratego:
+// the rank of the piece it moves), as a small code. SO-ISMCTS keeps the
+// other players' statistics per code, so that the opponent in its tree
+// chooses as one who sees its own pieces.
+template <class S>
+concept HasPrivateDetail = requires(const S& s, Action a) {
+  { s.private_detail(a) } -> std::convertible_to<int>;
+};
+
 template <Game S>
 using Deal = std::function<S(Rng&)>;
 
@@ -98,18 +107,25 @@ template <Game S, class Leaf>
 class SoIsmcts {
  public:
   // `exploration` is UCB1's c on values mapped to [0, 1], as in the UCT
-  // search (SearchConfig::c_uct).
-  SoIsmcts(Leaf leaf, double exploration = 1.41421356) : leaf_(std::move(leaf)), c_(exploration) {}
+  // search (SearchConfig::c_uct). The opponents in the tree choose blind to
+  // their own hidden pieces, as in the 2012 paper, or with
+  // `sighted_opponent` (where the game has private details) by them.
+  SoIsmcts(Leaf leaf, double exploration = 1.41421356, bool sighted_opponent = false)
+      : leaf_(std::move(leaf)), c_(exploration), sighted_(sighted_opponent) {}
 
   // The most visited root move after `iterations` deals.
   Action search(const Deal<S>& deal, int iterations, Rng& rng) {
     nodes_.assign(1, Node{});
     ActionList legal;
+    std::vector<Step> path;
     for (int it = 0; it < iterations; ++it) {
       S s = deal(rng);
+      const int searcher = s.to_move();
       int index = 0;
+      path.clear();
       while (!s.is_terminal()) {
         s.legal_actions(legal);
+        const bool keyed = HasPrivateDetail<S> && sighted_ && s.to_move() != searcher;
         // Availability: every child this deal allows was a choice this time.
         Action untried[kMaxActions];
         int untried_count = 0;
@@ -117,26 +133,43 @@ class SoIsmcts {
           const int child = find_child(index, a);
           if (child < 0) {
             untried[untried_count++] = a;
-          } else {
-            ++nodes_[static_cast<std::size_t>(child)].available;
+            continue;
           }
+          ++nodes_[static_cast<std::size_t>(child)].available;
+          if (keyed) ++keyed_stats(child, detail(s, a)).available;
         }
         if (untried_count > 0) {
           const Action a = untried[rng.uniform(static_cast<std::uint32_t>(untried_count))];
-          index = outcome_node(add_child(index, a, s.to_move()), s, a);
+          const int child = add_child(index, a, s.to_move());
+          Step step{child, -1};
+          if (keyed) {
+            nodes_[static_cast<std::size_t>(child)].keyed.push_back({detail(s, a), 0, 1, 0});
+            step.keyed = 0;
+          }
+          path.push_back(step);
+          index = outcome_node(child, s, a, path);
           s.apply(a);
           break;
         }
-        const int child = select(index, legal);
-        const Action a = nodes_[static_cast<std::size_t>(child)].action;
-        index = outcome_node(child, s, a);
+        const Step step = select(index, legal, s, keyed);
+        path.push_back(step);
+        const Action a = nodes_[static_cast<std::size_t>(step.node)].action;
+        index = outcome_node(step.node, s, a, path);
         s.apply(a);
       }
       const Returns value = s.is_terminal() ? s.returns() : leaf_.rollout(s, rng);
-      for (int n = index; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
-        Node& node = nodes_[static_cast<std::size_t>(n)];
+      ++nodes_[0].visits;
+      for (const Step& step : path) {
+        Node& node = nodes_[static_cast<std::size_t>(step.node)];
         ++node.visits;
-        if (node.mover >= 0) node.value += value[static_cast<std::size_t>(node.mover)];
+        if (node.mover < 0) continue;
+        const double v = value[static_cast<std::size_t>(node.mover)];
+        node.value += v;
+        if (step.keyed >= 0) {
+          Keyed& k = node.keyed[static_cast<std::size_t>(step.keyed)];
+          ++k.visits;
+          k.value += v;
+        }
       }
     }
     int best = -1;
@@ -150,26 +183,56 @@ class SoIsmcts {
   std::size_t nodes() const { return nodes_.size(); }
 
  private:
+  // An action's statistics for one private detail of its mover.
+  struct Keyed {
+    int key = 0;
+    int visits = 0, available = 0;
+    double value = 0;
+  };
   struct Node {
     Action action = kNoAction;
-    int parent = -1;
     int mover = -1;  // who chose this node's action
     int visits = 0, available = 1;
     double value = 0;  // sum of the mover's returns
     std::vector<int> children;
+    std::vector<Keyed> keyed;  // an opponent's action: per private detail
   };
+  // A node on this iteration's path and the keyed statistics chosen there
+  // (-1: none).
+  struct Step {
+    int node = 0, keyed = -1;
+  };
+
+  static int detail(const S& s, Action a) {
+    if constexpr (HasPrivateDetail<S>) return s.private_detail(a);
+    return 0;
+  }
+
+  int keyed_index(int node, int key) {
+    auto& keyed = nodes_[static_cast<std::size_t>(node)].keyed;
+    for (std::size_t i = 0; i < keyed.size(); ++i)
+      if (keyed[i].key == key) return static_cast<int>(i);
+    keyed.push_back({key, 0, 0, 0});
+    return static_cast<int>(keyed.size()) - 1;
+  }
+  Keyed& keyed_stats(int node, int key) {
+    const int i = keyed_index(node, key);
+    return nodes_[static_cast<std::size_t>(node)].keyed[static_cast<std::size_t>(i)];
+  }
 
   // The searcher's information set after `a` in this deal: the action's
   // node, or when the move reveals something (a combat's ranks) a node
   // under it for what was revealed, so that later choices can depend on
   // what was seen. Selection reads only action nodes' statistics.
-  int outcome_node(int action_node, const S& s, Action a) {
+  int outcome_node(int action_node, const S& s, Action a, std::vector<Step>& path) {
     int outcome = 0;
     if constexpr (HasPublicOutcome<S>) outcome = s.public_outcome(a);
     if (outcome == 0) return action_node;
     // Keyed by -outcome: never a legal action, and no mover of its own.
-    const int existing = find_child(action_node, static_cast<Action>(-outcome));
-    return existing >= 0 ? existing : add_child(action_node, static_cast<Action>(-outcome), -1);
+    int node = find_child(action_node, static_cast<Action>(-outcome));
+    if (node < 0) node = add_child(action_node, static_cast<Action>(-outcome), -1);
+    path.push_back({node, -1});
+    return node;
   }
 
   int find_child(int index, Action a) const {
@@ -181,7 +244,6 @@ class SoIsmcts {
   int add_child(int index, Action a, int mover) {
     Node n;
     n.action = a;
-    n.parent = index;
     n.mover = mover;
     nodes_.push_back(std::move(n));
     const int child = static_cast<int>(nodes_.size()) - 1;
@@ -190,23 +252,35 @@ class SoIsmcts {
   }
 
   // UCB over the children legal in this deal, with the availability count
-  // in place of the parent's visits.
-  int select(int index, const ActionList& legal) const {
-    int best = -1;
+  // in place of the parent's visits; for an opponent's choice (`keyed`),
+  // over the statistics of what it privately knows in this deal, each such
+  // pair tried once before any is compared.
+  Step select(int index, const ActionList& legal, const S& s, bool keyed) {
+    Step best;
+    best.node = -1;
     double best_score = -std::numeric_limits<double>::infinity();
     for (int child : nodes_[static_cast<std::size_t>(index)].children) {
       const Node& c = nodes_[static_cast<std::size_t>(child)];
       if (std::find(legal.begin(), legal.end(), c.action) == legal.end()) continue;
-      const double mean = 0.5 * (c.value / c.visits + 1.0);
-      const double score =
-          mean + c_ * std::sqrt(std::log(static_cast<double>(c.available)) / c.visits);
-      if (score > best_score) best_score = score, best = child;
+      int k = -1;
+      double value = c.value, visits = c.visits, available = c.available;
+      if (keyed) {
+        k = keyed_index(child, detail(s, c.action));
+        const Keyed& stats =
+            nodes_[static_cast<std::size_t>(child)].keyed[static_cast<std::size_t>(k)];
+        if (stats.visits == 0) return {child, k};
+        value = stats.value, visits = stats.visits, available = stats.available;
+      }
+      const double mean = 0.5 * (value / visits + 1.0);
+      const double score = mean + c_ * std::sqrt(std::log(available) / visits);
+      if (score > best_score) best_score = score, best = {child, k};
     }
     return best;
   }
 
   Leaf leaf_;
   double c_;
+  bool sighted_;
   std::vector<Node> nodes_;
 };
 

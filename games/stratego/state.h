@@ -154,6 +154,8 @@ class State {
     if (target.owner < 0) return 0;
     return 2 + at(a / kCells).rank * 13 + target.rank;
   }
+  // What the mover alone may know of `a`: the rank of the piece it moves.
+  int private_detail(Action a) const { return at(a / kCells).rank; }
 
  private:
   struct Empty {};

@@ -143,6 +143,7 @@ TEST(StrategoBots, SearchersKeepTheirOwnExplorationUnlessOneIsGiven) {
     return r.out.substr(0, r.out.find("a ("));  // the games, not the spec's name
   };
   EXPECT_EQ(match("ismcts"), match("ismcts:c=0.4"));
+  EXPECT_EQ(match("ismcts"), match("ismcts:opponent=blind"));
   const auto zero = testing::run_process({ARBOR_BINARY, "play", "--game", "stratego", "--engine",
                                           "ismcts", "--human", "none", "--c-uct", "0"});
   EXPECT_NE(zero.exit_code, 0);
@@ -164,6 +165,7 @@ TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {
            {"pimc:playouts=0", "playouts must be a positive number"},
            {"pimc:rollout=smart", "rollout is captures or random"},
            {"pimc:c=-1", "c must be a positive number"},
+           {"ismcts:opponent=all", "opponent is sighted or blind"},
            {"pimc:deals=2,depth", "'depth' is not key=value"},
            {"pimc:foo=1", "no option 'foo'"},
            {"ismcts:12x", "the budget after ':' must be a positive number"}}) {

@@ -1,4 +1,4 @@
-// Search under hidden information on a game small enough to value by hand.
+// Search under hidden information on games small enough to value by hand.
 //
 // A coin lies hidden. The searcher may guess it now (right: +1, wrong:
 // -0.5, so a blind guess is worth +0.25) or look first and then guess
@@ -7,7 +7,12 @@
 //   - SO-ISMCTS splits its tree by what the look revealed: it looks.
 //   - PIMC searches each deal knowing the coin: a guess now is +1 there,
 //     so it guesses (the strategy fusion error of determinization).
+//
+// A second game has the opponent hold the hidden card, see below.
 #include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
 
 #include "engine/ismcts.h"
 
@@ -99,6 +104,90 @@ TEST(Ismcts, DeterminizedUctGuessesBlindBecauseEachDealShowsItTheCoin) {
         pimc_search<PeekGame>(kDeal, 8, 3000, c, CutoffRolloutEvaluator<PeekGame>{0, false}, rng);
     EXPECT_NE(a, PeekGame::kLook) << "seed " << seed;
   }
+}
+
+// The searcher plays safe (0) or bold. After bold the opponent, who sees
+// its card (high one time in four), calls (high: -1 for the searcher,
+// low: +1) or waits (+0.2). An opponent who calls only on a high card
+// makes bold worth 0.25 * -1 + 0.75 * 0.2 = -0.1, so the searcher should
+// play safe; one blind to its own card never calls (+0.5 for the searcher
+// on average, against +0.2 for waiting), and bold looks worth +0.2.
+class CallGame {
+ public:
+  static constexpr std::string_view kName = "call";
+  static constexpr Action kSafe = 0, kBold = 1, kCall = 2, kWait = 3;
+  struct Observation {
+    int ply = 0;
+    bool operator==(const Observation&) const = default;
+  };
+
+  int to_move() const { return static_cast<int>(moves_.size()) % 2; }
+  void legal_actions(ActionList& out) const {
+    out.clear();
+    if (is_terminal()) return;
+    out.push_back(moves_.empty() ? kSafe : kCall);
+    out.push_back(moves_.empty() ? kBold : kWait);
+  }
+  bool is_legal(Action a) const {
+    return !is_terminal() && (moves_.empty() ? a == kSafe || a == kBold : a == kCall || a == kWait);
+  }
+  void apply(Action a) { moves_.push_back(a); }
+  bool is_terminal() const {
+    return (moves_.size() == 1 && moves_[0] == kSafe) || moves_.size() == 2;
+  }
+  Returns returns() const {
+    float v = 0.0f;
+    if (moves_.size() == 2) v = moves_[1] == kWait ? 0.2f : card_ == 0 ? -1.0f : 1.0f;
+    return {v, -v};
+  }
+  int private_detail(Action a) const { return a == kCall || a == kWait ? card_ : 0; }
+  double material(int) const { return 0.0; }
+
+  std::uint64_t hash() const { return compute_hash(); }
+  std::uint64_t compute_hash() const {
+    std::uint64_t h = static_cast<std::uint64_t>(card_);
+    for (Action a : moves_) h = h * 5 + static_cast<std::uint64_t>(a + 1);
+    return h;
+  }
+  int num_actions() const { return 4; }
+  PlaneShape plane_shape() const { return {1, 1, 1}; }
+  void encode(std::span<float> planes) const { planes[0] = static_cast<float>(moves_.size()); }
+  int num_symmetries() const { return 1; }
+  Action symmetry_action(int, Action a) const { return a; }
+  CallGame transformed(int) const { return *this; }
+  Observation observation(int) const { return {static_cast<int>(moves_.size())}; }
+  CallGame sample_state(int, Rng& rng) const {
+    CallGame g = *this;
+    g.card_ = static_cast<int>(rng.uniform(4));
+    return g;
+  }
+  std::string action_to_string(Action a) const { return std::to_string(a); }
+  std::optional<Action> parse_action(std::string_view) const { return std::nullopt; }
+  std::string to_string() const { return std::to_string(moves_.size()); }
+
+ private:
+  int card_ = 0;
+  std::vector<Action> moves_;
+};
+
+static_assert(Game<CallGame>);
+
+Action call_game_choice(bool sighted_opponent, std::uint64_t seed) {
+  Rng rng(seed);
+  SoIsmcts<CallGame, CutoffRolloutEvaluator<CallGame>> search(
+      CutoffRolloutEvaluator<CallGame>{0, false}, 1.41421356, sighted_opponent);
+  const Deal<CallGame> deal = [](Rng& r) { return CallGame{}.sample_state(0, r); };
+  return search.search(deal, 4000, rng);
+}
+
+TEST(Ismcts, PlaysSafeAgainstAnOpponentThatChoosesByItsOwnHiddenCard) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    EXPECT_EQ(call_game_choice(true, seed), CallGame::kSafe) << "seed " << seed;
+}
+
+TEST(Ismcts, AnOpponentBlindToItsOwnCardNeverCallsSoBoldLooksBetter) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    EXPECT_EQ(call_game_choice(false, seed), CallGame::kBold) << "seed " << seed;
 }
 
 }  // namespace

@@ -71,9 +71,9 @@ concept HasPublicOutcome = requires(const S& s, Action a) {
 };
 
 // What the mover knows of its own move that others may not see (Stratego:
-// the rank of the piece it moves), as a small code. SO-ISMCTS keeps the
-// other players' statistics per code, so that the opponent in its tree
-// chooses as one who sees its own pieces.
+// the rank of the piece it moves), as a small code. SO-ISMCTS with a
+// sighted opponent keeps the other players' statistics per code, so that
+// the opponent in its tree chooses as one who sees its own pieces.
 template <class S>
 concept HasPrivateDetail = requires(const S& s, Action a) {
   { s.private_detail(a) } -> std::convertible_to<int>;

@@ -50,6 +50,7 @@ struct ZeroConfig {
   std::string optimizer = "sgd";
   double lr = 0.02;
   double l2 = 1e-4;
+  double weight_decay = 0;
   double value_weight = 1.0;
   // gating
   int gate_games = 20;
@@ -95,6 +96,9 @@ void add_train(Options& o, ZeroConfig& c) {
   o.add("optimizer", &c.optimizer, "Optimizer", {"sgd", "adam"});
   o.add("lr", &c.lr, "Learning rate", 1e-8, 10.0);
   o.add("l2", &c.l2, "L2 coefficient c", 0.0, 1.0);
+  o.add("weight-decay", &c.weight_decay,
+        "Decoupled weight decay per unit of learning rate (AdamW), instead of or besides --l2", 0.0,
+        1.0);
   o.add("value-weight", &c.value_weight,
         "Weight of the value loss (below 1 against over-fitting the few results of a small run)",
         0.0, 100.0);
@@ -217,6 +221,7 @@ int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   nn::OptimizerConfig oc;
   oc.kind = nn::optimizer_kind(c.optimizer);
   oc.lr.base = c.lr;
+  oc.weight_decay = c.weight_decay;
   nn::Optimizer opt = latest.net.optimizer && latest.net.optimizer->config.kind == oc.kind
                           ? latest.net.restore_optimizer(oc)
                           : nn::Optimizer(oc, *latest.net.net);

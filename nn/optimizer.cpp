@@ -74,6 +74,12 @@ double Optimizer::step(std::vector<Tensor<float>>& tensors) {
                           : 1.0f;
   const auto lr = static_cast<float>(config_.lr.at(step_) * rate_scale_);
   ++step_;
+  if (config_.weight_decay > 0) {
+    const auto keep = static_cast<float>(1 - lr * config_.weight_decay);
+    for (Tensor<float>& t : tensors)
+      if (t.trainable() && t.decay)
+        for (float& w : t.value) w *= keep;
+  }
   std::size_t slot = 0;
   const int k = moments_per_tensor();
   if (config_.kind == OptimizerKind::kAdam) {

@@ -32,6 +32,12 @@ struct OptimizerConfig {
   double momentum = 0.9;                              // SGD: v = momentum v + g, w -= lr v
   double beta1 = 0.9, beta2 = 0.999, epsilon = 1e-8;  // Adam
   double clip_norm = 0;                               // 0: no clipping
+  // Decoupled weight decay (AdamW; Loshchilov & Hutter 2019): each step the
+  // decayed tensors (Tensor::decay) shrink by lr * weight_decay of their
+  // value, outside Adam's normalisation. An L2 term in the loss instead is
+  // normalised like any gradient, so under Adam it pulls weights the data
+  // hardly move to zero at the full learning rate.
+  double weight_decay = 0;
 };
 
 // Parses "sgd" / "adam" and "constant" / "step" / "cosine" / "linear";

@@ -184,6 +184,60 @@ TEST(Training, GradientClippingBoundsTheStep) {
   EXPECT_NEAR(std::sqrt(moved), 1e-3, 1e-5);  // lr 1 x the clipped norm
 }
 
+Tensor<float> parameter(std::string name, std::vector<float> values, bool decay) {
+  Tensor<float> t;
+  t.name = std::move(name);
+  t.shape = {static_cast<int>(values.size())};
+  t.value.assign(values.begin(), values.end());
+  t.grad.assign(values.size(), 0.0f);
+  t.decay = decay;
+  return t;
+}
+
+TEST(Optimizer, DecoupledWeightDecayShrinksOnlyDecayedTensorsBesideAdamsStep) {
+  OptimizerConfig oc;
+  oc.kind = OptimizerKind::kAdam;
+  oc.lr.base = 0.01;
+  oc.weight_decay = 0.1;
+  std::vector<Tensor<float>> ts = {parameter("w", {2.0f, -0.5f}, true),
+                                   parameter("b", {1.0f, 1.0f}, false)};
+  Optimizer opt(oc, ts);
+  ts[0].grad = {0.0f, 0.3f};
+  ts[1].grad = {0.0f, 0.3f};
+  opt.step(ts);
+  // Adam's first step is lr * sign(g); the decay takes lr * 0.1 of the value.
+  EXPECT_NEAR(ts[0].value[0], 2.0 * 0.999, 1e-6);
+  EXPECT_NEAR(ts[0].value[1], -0.5 * 0.999 - 0.01, 1e-6);
+  EXPECT_NEAR(ts[1].value[0], 1.0, 1e-7);  // not decayed
+  EXPECT_NEAR(ts[1].value[1], 0.99, 1e-6);
+
+  // With no gradient the decayed weight falls geometrically, by its size.
+  ts = {parameter("w", {2.0f}, true)};
+  Optimizer quiet(oc, ts);
+  for (int i = 0; i < 100; ++i) quiet.step(ts);
+  EXPECT_NEAR(ts[0].value[0], 2.0 * std::pow(0.999, 100), 1e-5);
+}
+
+TEST(Optimizer, AnL2TermUnderAdamMovesAWeightByTheRateWhateverItsCoefficient) {
+  // Why weight decay is kept apart from Adam: the L2 gradient 2cw is
+  // normalised, so a weight the data leave alone moves lr a step towards
+  // zero even when c is tiny.
+  OptimizerConfig oc;
+  oc.kind = OptimizerKind::kAdam;
+  oc.lr.base = 0.01;
+  std::vector<Tensor<float>> ts = {parameter("w", {2.0f}, true)};
+  Optimizer opt(oc, ts);
+  for (int i = 0; i < 100; ++i) {
+    ts[0].grad[0] = static_cast<float>(2 * 1e-6 * ts[0].value[0]);
+    opt.step(ts);
+  }
+  // 100 steps of at most lr each; the same term under plain SGD would move
+  // it by 4e-6.
+  const double moved = 2.0 - ts[0].value[0];
+  EXPECT_GT(moved, 0.5);
+  EXPECT_LT(moved, 1.0 + 1e-4);
+}
+
 TEST(LrSchedule, ShapesAreAsDefined) {
   LrSchedule s;
   s.base = 0.1;

@@ -61,6 +61,14 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
           if (value != "sighted" && value != "blind")
             throw ConfigError("bot '" + spec + "': opponent is sighted or blind");
           s.sighted_opponent = value == "sighted";
+        } else if (key == "stillness") {
+          try {
+            s.stillness = std::stod(value);
+          } catch (const std::exception&) {
+            s.stillness = -1;
+          }
+          if (!(s.stillness >= 0))
+            throw ConfigError("bot '" + spec + "': stillness must be a number >= 0");
         } else if (key == "c") {
           try {
             s.c_uct = std::stod(value);
@@ -70,7 +78,7 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
           if (!(s.c_uct > 0)) throw ConfigError("bot '" + spec + "': c must be a positive number");
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
-                            "' (playouts, deals, depth, rollout, c, opponent)");
+                            "' (playouts, deals, depth, rollout, c, opponent, stillness)");
         }
         start = comma + 1;
       }

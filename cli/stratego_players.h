@@ -13,6 +13,7 @@
 #include "cli/players.h"
 #include "core/random_argmax.h"
 #include "engine/ismcts.h"
+#include "games/stratego/belief.h"
 #include "games/stratego/state.h"
 
 namespace arbor::cli {
@@ -29,6 +30,10 @@ struct StrategoBotSettings {
   bool informed_rollouts = true;  // the game's capture-first playout moves, or uniform ones
   double c_uct = 0;               // UCB1 exploration on values in [0, 1]; 0: the bot's own
   bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
+  // PIMC and SO-ISMCTS: deal the Bomb and Flag by how long each piece has
+  // stood still (games/stratego/belief.h), with this strength; 0: by the
+  // counts alone.
+  double stillness = 0;
   // How the game's setups are drawn, which both sides know: the searchers
   // deal only armies such a setup can have placed.
   stratego::State::Setups setups = stratego::State::Setups::kUniform;
@@ -110,14 +115,16 @@ class GreedyStrategoBot final : public StrategoBot {
 
 class PimcStrategoBot final : public StrategoBot {
  public:
-  explicit PimcStrategoBot(const StrategoBotSettings& s) : s_(s), rng_(s.seed) {}
+  explicit PimcStrategoBot(const StrategoBotSettings& s)
+      : s_(s), rng_(s.seed), belief_(s.stillness) {}
   Action choose(const stratego::Observation& obs) override {
+    belief_.observe(obs);
     SearchConfig c;
     c.rule = SelectionRule::kUcb1;
     c.c_uct = static_cast<float>(s_.c_uct > 0 ? s_.c_uct : kPimcExploration);
     c.max_memory = std::size_t{64} << 20;
     const Deal<stratego::State> deal = [&obs, this](Rng& r) {
-      return stratego::State::deal(obs, r, s_.setups);
+      return belief_.deal(obs, r, s_.setups);
     };
     return pimc_search<stratego::State>(
         deal, s_.determinizations, s_.playouts, c,
@@ -127,6 +134,7 @@ class PimcStrategoBot final : public StrategoBot {
  private:
   StrategoBotSettings s_;
   Rng rng_;
+  stratego::StillnessBelief belief_;
 };
 
 class IsmctsStrategoBot final : public StrategoBot {
@@ -135,10 +143,12 @@ class IsmctsStrategoBot final : public StrategoBot {
       : s_(s),
         rng_(s.seed),
         search_(CutoffRolloutEvaluator<stratego::State>{s.rollout_depth, s.informed_rollouts},
-                s.c_uct > 0 ? s.c_uct : kIsmctsExploration, s.sighted_opponent) {}
+                s.c_uct > 0 ? s.c_uct : kIsmctsExploration, s.sighted_opponent),
+        belief_(s.stillness) {}
   Action choose(const stratego::Observation& obs) override {
+    belief_.observe(obs);
     const Deal<stratego::State> deal = [&obs, this](Rng& r) {
-      return stratego::State::deal(obs, r, s_.setups);
+      return belief_.deal(obs, r, s_.setups);
     };
     return search_.search(deal, s_.playouts, rng_);
   }
@@ -147,6 +157,7 @@ class IsmctsStrategoBot final : public StrategoBot {
   StrategoBotSettings s_;
   Rng rng_;
   SoIsmcts<stratego::State, CutoffRolloutEvaluator<stratego::State>> search_;
+  stratego::StillnessBelief belief_;
 };
 
 // Throws ConfigError for an unknown kind.

@@ -338,7 +338,59 @@ Observation State::observation(int player) const {
   return o;
 }
 
-State State::deal(const Observation& obs, Rng& rng, Setups prior) {
+namespace {
+
+int pick_weighted(const double* weight, int n, Rng& rng) {
+  double total = 0;
+  for (int i = 0; i < n; ++i) total += weight[i];
+  double x = rng.uniform_double() * total;
+  for (int i = 0; i < n - 1; ++i) {
+    x -= weight[i];
+    if (x < 0) return i;
+  }
+  return n - 1;
+}
+
+}  // namespace
+
+// The hidden Bomb and Flag (`fixed`: either, both or none) to distinct
+// unmoved squares, a pair (b, f) with probability in proportion to
+// w(b) w(f): the Flag first by its marginal, w(f) times the weight left for
+// the Bomb, then the Bomb among the other squares.
+void State::place_weighted(State& s, const FixedVector<Rank, 8>& fixed,
+                           const FixedVector<int, 8>& flag_squares,
+                           const FixedVector<int, 8>& unmoved, const std::array<double, kCells>& w,
+                           Rng& rng, std::array<bool, kCells>& taken) {
+  const auto weight = [&w](int c) { return std::max(w[static_cast<std::size_t>(c)], 1e-300); };
+  const bool flag = std::find(fixed.begin(), fixed.end(), kFlag) != fixed.end();
+  const bool bomb = std::find(fixed.begin(), fixed.end(), kBomb) != fixed.end();
+  double all = 0;
+  for (int c : unmoved) all += weight(c);
+  double odds[8];
+  if (flag) {
+    for (std::size_t i = 0; i < flag_squares.size(); ++i) {
+      const double wf = weight(flag_squares[i]);
+      odds[i] = bomb ? wf * std::max(all - wf, 0.0) : wf;
+    }
+    const int f = flag_squares[static_cast<std::size_t>(
+        pick_weighted(odds, static_cast<int>(flag_squares.size()), rng))];
+    taken[static_cast<std::size_t>(f)] = true;
+    s.cells_[static_cast<std::size_t>(f)].rank = kFlag;
+  }
+  if (bomb) {
+    FixedVector<int, 8> open;
+    for (int c : unmoved)
+      if (!taken[static_cast<std::size_t>(c)]) open.push_back(c);
+    for (std::size_t i = 0; i < open.size(); ++i) odds[i] = weight(open[i]);
+    const int b =
+        open[static_cast<std::size_t>(pick_weighted(odds, static_cast<int>(open.size()), rng))];
+    taken[static_cast<std::size_t>(b)] = true;
+    s.cells_[static_cast<std::size_t>(b)].rank = kBomb;
+  }
+}
+
+State State::deal(const Observation& obs, Rng& rng, Setups prior,
+                  const std::array<double, kCells>* fixed_weight) {
   State s(Empty{});
   s.cells_ = obs.cells;
   s.captured_ = obs.captured;
@@ -398,9 +450,14 @@ State State::deal(const Observation& obs, Rng& rng, Setups prior) {
       if (c / kSize == back && (obs.setup_cells >> (front * kSize + c % kSize) & 1))
         flag_squares.push_back(c);
   }
-  if (!flag_squares.empty()) place(kFlag, flag_squares);
-  for (Rank r : fixed)
-    if (r != kFlag || flag_squares.empty()) place(r, unmoved);
+  if (fixed_weight == nullptr) {
+    if (!flag_squares.empty()) place(kFlag, flag_squares);
+    for (Rank r : fixed)
+      if (r != kFlag || flag_squares.empty()) place(r, unmoved);
+  } else {
+    place_weighted(s, fixed, flag_squares.empty() ? unmoved : flag_squares, unmoved, *fixed_weight,
+                   rng, taken);
+  }
   FixedVector<int, 8> rest;
   for (int c : unknown)
     if (!taken[static_cast<std::size_t>(c)]) rest.push_back(c);

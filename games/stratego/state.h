@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/fixed_vector.h"
 #include "games/game.h"
 
 namespace arbor::stratego {
@@ -128,7 +129,11 @@ class State {
   State sample_state(int player, Rng& rng) const { return deal(observation(player), rng); }
   // With `prior` kGuarded the deals also keep the Flag where a guarded
   // setup can have put it: the setup's back row, behind a piece.
-  static State deal(const Observation& obs, Rng& rng, Setups prior = Setups::kUniform);
+  // With `fixed_weight` the hidden Bomb and Flag go to a pair of squares
+  // (b, f) with probability in proportion to weight[b] * weight[f] (times
+  // the prior's), for a belief that some pieces are likelier to be fixed.
+  static State deal(const Observation& obs, Rng& rng, Setups prior = Setups::kUniform,
+                    const std::array<double, kCells>* fixed_weight = nullptr);
 
   std::string action_to_string(Action a) const;
   std::optional<Action> parse_action(std::string_view text) const;
@@ -164,6 +169,11 @@ class State {
   bool shuttle_forbidden(int from, int to) const;
   void finish_if_stuck();
   void mark_setup();
+  static void place_weighted(State& s, const FixedVector<Rank, 8>& fixed,
+                             const FixedVector<int, 8>& flag_squares,
+                             const FixedVector<int, 8>& unmoved,
+                             const std::array<double, kCells>& weight, Rng& rng,
+                             std::array<bool, kCells>& taken);
 
   std::array<Piece, kCells> cells_{};
   std::array<std::array<std::int8_t, 13>, 2> captured_{};

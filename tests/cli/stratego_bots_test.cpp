@@ -33,7 +33,7 @@ std::vector<State> positions(State::Setups setups) {
 
 TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
   for (const auto setups : {State::Setups::kUniform, State::Setups::kGuarded}) {
-    for (const char* kind : {"random", "greedy", "pimc", "ismcts"}) {
+    for (const char* kind : {"random", "greedy", "pimc", "ismcts", "pimc+", "ismcts+"}) {
       for (const State& s : positions(setups)) {
         const int me = s.to_move();
         Rng rng(99);
@@ -42,6 +42,8 @@ TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
         ASSERT_EQ(other.observation(me), s.observation(me));
         StrategoBotSettings cfg;
         cfg.kind = kind;
+        // "+": with the belief that reads the enemy's last move.
+        if (cfg.kind.back() == '+') cfg.kind.pop_back(), cfg.stillness = 1;
         cfg.playouts = 300;
         cfg.seed = 5;
         cfg.setups = setups;
@@ -166,6 +168,7 @@ TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {
            {"pimc:rollout=smart", "rollout is captures or random"},
            {"pimc:c=-1", "c must be a positive number"},
            {"ismcts:opponent=all", "opponent is sighted or blind"},
+           {"ismcts:stillness=-1", "stillness must be a number >= 0"},
            {"pimc:deals=2,depth", "'depth' is not key=value"},
            {"pimc:foo=1", "no option 'foo'"},
            {"ismcts:12x", "the budget after ':' must be a positive number"}}) {

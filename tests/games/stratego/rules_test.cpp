@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
+#include "games/stratego/belief.h"
 #include "games/stratego/state.h"
 
 namespace arbor::stratego {
@@ -258,8 +260,10 @@ TEST(StrategoRules, NoMoveLosesAndThePlyLimitDraws) {
 // Every way to give the unknown enemy pieces the ranks not yet seen; under
 // the guarded prior, only those with the Flag on the setup's back row
 // behind a piece.
+// With `weight`, each way counts weight[Bomb's square] * weight[Flag's].
 std::map<int, std::map<int, double>> exact_marginals(
-    const Observation& o, State::Setups prior = State::Setups::kUniform) {
+    const Observation& o, State::Setups prior = State::Setups::kUniform,
+    const std::array<double, kCells>* weight = nullptr) {
   const int enemy = 1 - o.player;
   std::vector<int> cells;
   std::vector<int> ranks;
@@ -293,8 +297,12 @@ std::map<int, std::map<int, double>> exact_marginals(
       }
     }
     if (!ok) continue;
-    total += 1;
-    for (std::size_t i = 0; i < cells.size(); ++i) count[cells[i]][ranks[i]] += 1;
+    double w = 1;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (weight != nullptr && (ranks[i] == kBomb || ranks[i] == kFlag))
+        w *= (*weight)[static_cast<std::size_t>(cells[i])];
+    total += w;
+    for (std::size_t i = 0; i < cells.size(); ++i) count[cells[i]][ranks[i]] += w;
   } while (std::next_permutation(ranks.begin(), ranks.end()));
   for (auto& [cell, m] : count)
     for (auto& [rank, n] : m) n /= total;
@@ -371,6 +379,88 @@ TEST(StrategoDeal, AGuardedPriorKeepsTheFlagBehindAPieceAndFollowsItsMarginals) 
   // The uniform deal of the same observation puts it on f6 as often as on a6.
   const auto uniform = exact_marginals(o);
   EXPECT_NEAR(uniform.at(f6).at(kFlag), uniform.at(a6).at(kFlag), 1e-12);
+}
+
+TEST(StrategoDeal, WeightsOnTheFixedPiecesFollowTheWeightedMarginals) {
+  // The guarded test's observation, with the Bomb and Flag weighted by
+  // square: every weighted labelling counted, against 40,000 deals.
+  State s = State::from_board(
+      "bF b2 . bB . bS "
+      "b3 bM . bG . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      "rM . . . rS . "
+      "r2 r3 . . . rF");
+  s.apply(move(s, "b1-c1"));
+  s.apply(move(s, "d5-d4"));
+  const Observation o = s.observation(0);
+  std::array<double, kCells> w;
+  w.fill(1.0);
+  const int a6 = 5 * kSize, b6 = a6 + 1, d6 = a6 + 3, f6 = a6 + 5;
+  w[a6] = 6, w[b6] = 0.5, w[d6] = 2, w[f6] = 3, w[4 * kSize] = 0.25;
+  for (const auto prior : {State::Setups::kUniform, State::Setups::kGuarded}) {
+    const auto exact = exact_marginals(o, prior, &w);
+    Rng rng(79);
+    std::map<int, std::map<int, double>> seen;
+    const int n = 40000;
+    for (int i = 0; i < n; ++i) {
+      const State d = State::deal(o, rng, prior, &w);
+      ASSERT_EQ(d.observation(0), o);
+      for (const auto& [cell, m] : exact) seen[cell][d.at(cell).rank] += 1.0 / n;
+    }
+    for (const auto& [cell, m] : exact)
+      for (const auto& [rank, p] : m)
+        EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
+  }
+  // Weighted, a6 holds the Flag more often than uniformly.
+  EXPECT_GT(exact_marginals(o, State::Setups::kGuarded, &w).at(a6).at(kFlag),
+            exact_marginals(o, State::Setups::kGuarded).at(a6).at(kFlag) + 0.1);
+}
+
+TEST(StrategoBelief, PiecesThatCouldStepAndStayedStillLookFixed) {
+  // Blue's Flag on a6 is boxed in by its Bomb and Marshal, which could
+  // both step; Blue moves only its Scout. At each of its three turns three
+  // pieces could step, of which 2 x 2/3 hidden fixed ones are expected, so
+  // n = 5/3 and each piece passed over gains odds 1 / (1 - 3/5) = 2.5.
+  State s = State::from_board(
+      "bF bB . . . b2 "
+      "bM . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . . . . . "
+      "rM . . . . rF");
+  StillnessBelief belief;
+  const int a6 = 5 * kSize, b6 = a6 + 1, a5 = 4 * kSize;
+  belief.observe(s.observation(0));
+  for (const char* moves : {"a1-b1 f6-f5", "b1-a1 f5-f4", "a1-b1 f4-f5"}) {
+    const std::string m(moves);
+    s.apply(move(s, m.substr(0, 5).c_str()));
+    s.apply(move(s, m.substr(6, 5).c_str()));
+    belief.observe(s.observation(0));
+    belief.observe(s.observation(0));  // the same observation again: no new evidence
+  }
+  EXPECT_NEAR(belief.weights()[b6], std::pow(2.5, 3), 1e-9);
+  EXPECT_NEAR(belief.weights()[a5], std::pow(2.5, 3), 1e-9);
+  EXPECT_DOUBLE_EQ(belief.weights()[a6], 1.0);  // it never could have moved
+  EXPECT_DOUBLE_EQ(belief.weights()[5 * kSize + 5], 1.0);
+
+  // The Marshal steps at last: known mobile, its odds are gone. The Bomb
+  // and the Scout could step, one of them expected fixed: n = 2.
+  s.apply(move(s, "b1-b2"));
+  s.apply(move(s, "a5-a4"));
+  belief.observe(s.observation(0));
+  EXPECT_DOUBLE_EQ(belief.weights()[a5], 1.0);
+  EXPECT_NEAR(belief.weights()[b6], std::pow(2.5, 3) * 2, 1e-9);
+
+  // A deal from an earlier ply is a new game.
+  belief.observe(State::from_board("bF bB . . . b2 "
+                                   "bM . . . . . "
+                                   ". ~ . . ~ . "
+                                   ". ~ . . ~ . "
+                                   ". . . . . . "
+                                   "rM . . . . rF")
+                     .observation(0));
+  EXPECT_DOUBLE_EQ(belief.weights()[b6], 1.0);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "games/stratego/belief.h"
@@ -257,13 +258,14 @@ TEST(StrategoRules, NoMoveLosesAndThePlyLimitDraws) {
   EXPECT_LE(plies, kMaxPlies);
 }
 
+using Marginals = std::map<int, std::map<int, double>>;  // cell -> rank -> chance
+
 // Every way to give the unknown enemy pieces the ranks not yet seen; under
 // the guarded prior, only those with the Flag on the setup's back row
 // behind a piece.
 // With `weight`, each way counts weight[Bomb's square] * weight[Flag's].
-std::map<int, std::map<int, double>> exact_marginals(
-    const Observation& o, State::Setups prior = State::Setups::kUniform,
-    const std::array<double, kCells>* weight = nullptr) {
+Marginals exact_marginals(const Observation& o, State::Setups prior = State::Setups::kUniform,
+                          const std::array<double, kCells>* weight = nullptr) {
   const int enemy = 1 - o.player;
   std::vector<int> cells;
   std::vector<int> ranks;
@@ -283,7 +285,7 @@ std::map<int, std::map<int, double>> exact_marginals(
   for (int r = 0; r < 13; ++r)
     for (int k = 0; k < left[static_cast<std::size_t>(r)]; ++k) ranks.push_back(r);
   std::sort(ranks.begin(), ranks.end());
-  std::map<int, std::map<int, double>> count;
+  Marginals count;
   double total = 0;
   do {  // distinct permutations of the multiset: each labelling once
     bool ok = true;
@@ -309,6 +311,40 @@ std::map<int, std::map<int, double>> exact_marginals(
   return count;
 }
 
+// 40,000 deals by `deal`: each agrees with the observation, and each hidden
+// piece's ranks come as often as `exact` says. Returns the frequencies.
+Marginals expect_deals_follow(const Observation& o, const Marginals& exact, std::uint64_t seed,
+                              const std::function<State(Rng&)>& deal) {
+  Rng rng(seed);
+  Marginals seen;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const State d = deal(rng);
+    EXPECT_EQ(d.observation(o.player), o);
+    for (const auto& [cell, m] : exact) seen[cell][d.at(cell).rank] += 1.0 / n;
+  }
+  for (const auto& [cell, m] : exact)
+    for (const auto& [rank, p] : m)
+      EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
+  return seen;
+}
+
+// Blue's back row (row 6): a6, b6, d6 had a piece in front at the start,
+// f6 did not; the General has stepped off d5 since, which d6 keeps as
+// guarded. A Scout was lost.
+Observation guarded_study() {
+  State s = State::from_board(
+      "bF b2 . bB . bS "
+      "b3 bM . bG . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      "rM . . . rS . "
+      "r2 r3 . . . rF");
+  s.apply(move(s, "b1-c1"));
+  s.apply(move(s, "d5-d4"));
+  return s.observation(0);
+}
+
 TEST(StrategoDeal, SamplesAgreeAndFollowTheExactMarginals) {
   // Blue (the enemy) has six pieces left, one revealed (its General), two
   // moved (so neither Bomb nor Flag), three unmoved; the Scout was lost.
@@ -329,52 +365,21 @@ TEST(StrategoDeal, SamplesAgreeAndFollowTheExactMarginals) {
   }();
   const Observation o = s.observation(0);
   const auto exact = exact_marginals(o);
-  Rng rng(77);
-  std::map<int, std::map<int, double>> seen;
-  const int n = 40000;
-  for (int i = 0; i < n; ++i) {
-    const State d = State::deal(o, rng);
-    ASSERT_EQ(d.observation(0), o);
-    for (const auto& [cell, m] : exact) seen[cell][d.at(cell).rank] += 1.0 / n;
-  }
-  for (const auto& [cell, m] : exact)
-    for (const auto& [rank, p] : m)
-      EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
+  expect_deals_follow(o, exact, 77, [&o](Rng& rng) { return State::deal(o, rng); });
   // Moved pieces are never dealt a Bomb or Flag.
   EXPECT_EQ(exact.at(3 * kSize + 2).count(kBomb), 0u);
 }
 
 TEST(StrategoDeal, AGuardedPriorKeepsTheFlagBehindAPieceAndFollowsItsMarginals) {
-  // Blue's back row (row 6): a6, b6, d6 had a piece in front at the start,
-  // f6 did not; the General has stepped off d5 since, which d6 keeps as
-  // guarded. A Scout was lost.
-  State s = State::from_board(
-      "bF b2 . bB . bS "
-      "b3 bM . bG . . "
-      ". ~ . . ~ . "
-      ". ~ . . ~ . "
-      "rM . . . rS . "
-      "r2 r3 . . . rF");
-  s.apply(move(s, "b1-c1"));
-  s.apply(move(s, "d5-d4"));
-  const Observation o = s.observation(0);
+  const Observation o = guarded_study();
   const auto exact = exact_marginals(o, State::Setups::kGuarded);
   // Three squares can hold the Flag, the unguarded f6 and the front row never.
   const int a6 = 5 * kSize, b6 = a6 + 1, d6 = a6 + 3, f6 = a6 + 5;
   EXPECT_EQ(exact.at(f6).count(kFlag), 0u);
   EXPECT_EQ(exact.at(4 * kSize).count(kFlag), 0u);
   EXPECT_GT(exact.at(d6).at(kFlag), 0.0);
-  Rng rng(78);
-  std::map<int, std::map<int, double>> seen;
-  const int n = 40000;
-  for (int i = 0; i < n; ++i) {
-    const State d = State::deal(o, rng, State::Setups::kGuarded);
-    ASSERT_EQ(d.observation(0), o);
-    for (const auto& [cell, m] : exact) seen[cell][d.at(cell).rank] += 1.0 / n;
-  }
-  for (const auto& [cell, m] : exact)
-    for (const auto& [rank, p] : m)
-      EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
+  Marginals seen = expect_deals_follow(
+      o, exact, 78, [&o](Rng& rng) { return State::deal(o, rng, State::Setups::kGuarded); });
   EXPECT_NEAR(seen[a6][kFlag] + seen[b6][kFlag] + seen[d6][kFlag], 1.0, 1e-9);
   // The uniform deal of the same observation puts it on f6 as often as on a6.
   const auto uniform = exact_marginals(o);
@@ -384,33 +389,14 @@ TEST(StrategoDeal, AGuardedPriorKeepsTheFlagBehindAPieceAndFollowsItsMarginals) 
 TEST(StrategoDeal, WeightsOnTheFixedPiecesFollowTheWeightedMarginals) {
   // The guarded test's observation, with the Bomb and Flag weighted by
   // square: every weighted labelling counted, against 40,000 deals.
-  State s = State::from_board(
-      "bF b2 . bB . bS "
-      "b3 bM . bG . . "
-      ". ~ . . ~ . "
-      ". ~ . . ~ . "
-      "rM . . . rS . "
-      "r2 r3 . . . rF");
-  s.apply(move(s, "b1-c1"));
-  s.apply(move(s, "d5-d4"));
-  const Observation o = s.observation(0);
+  const Observation o = guarded_study();
   std::array<double, kCells> w;
   w.fill(1.0);
   const int a6 = 5 * kSize, b6 = a6 + 1, d6 = a6 + 3, f6 = a6 + 5;
   w[a6] = 6, w[b6] = 0.5, w[d6] = 2, w[f6] = 3, w[4 * kSize] = 0.25;
   for (const auto prior : {State::Setups::kUniform, State::Setups::kGuarded}) {
-    const auto exact = exact_marginals(o, prior, &w);
-    Rng rng(79);
-    std::map<int, std::map<int, double>> seen;
-    const int n = 40000;
-    for (int i = 0; i < n; ++i) {
-      const State d = State::deal(o, rng, prior, &w);
-      ASSERT_EQ(d.observation(0), o);
-      for (const auto& [cell, m] : exact) seen[cell][d.at(cell).rank] += 1.0 / n;
-    }
-    for (const auto& [cell, m] : exact)
-      for (const auto& [rank, p] : m)
-        EXPECT_NEAR(seen[cell][rank], p, 0.012) << "cell " << cell << " rank " << rank;
+    expect_deals_follow(o, exact_marginals(o, prior, &w), 79,
+                        [&](Rng& rng) { return State::deal(o, rng, prior, &w); });
   }
   // Weighted, a6 holds the Flag more often than uniformly.
   EXPECT_GT(exact_marginals(o, State::Setups::kGuarded, &w).at(a6).at(kFlag),

@@ -1,5 +1,6 @@
 #include "cli/stratego_match.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "cli/match_stats.h"
@@ -19,6 +20,15 @@ int positive_number(const std::string& spec, const std::string& key, const std::
   }
   if (n < 1) throw ConfigError("bot '" + spec + "': " + key + " must be a positive number");
   return n;
+}
+
+// A real number, or NaN when the text is none (which every bound refuses).
+double real_number(const std::string& text) {
+  try {
+    return std::stod(text);
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
 }
 
 // KIND, KIND:PLAYOUTS, or KIND:key=value,key=value with the keys playouts,
@@ -62,19 +72,11 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
             throw ConfigError("bot '" + spec + "': opponent is sighted or blind");
           s.sighted_opponent = value == "sighted";
         } else if (key == "stillness") {
-          try {
-            s.stillness = std::stod(value);
-          } catch (const std::exception&) {
-            s.stillness = -1;
-          }
+          s.stillness = real_number(value);
           if (!(s.stillness >= 0))
             throw ConfigError("bot '" + spec + "': stillness must be a number >= 0");
         } else if (key == "c") {
-          try {
-            s.c_uct = std::stod(value);
-          } catch (const std::exception&) {
-            s.c_uct = -1;
-          }
+          s.c_uct = real_number(value);
           if (!(s.c_uct > 0)) throw ConfigError("bot '" + spec + "': c must be a positive number");
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +

@@ -47,10 +47,8 @@ void StillnessBelief::observe(const Observation& obs) {
     // The pieces able to step then, the mover among them; the hidden fixed
     // pieces still on the board count among them by their expected share.
     int steppers = 1, hidden_steppers = 0, hidden = 0;
-    int fixed_left = 2;
-    for (int r = 0; r < 13; ++r)
-      if (r == kBomb || r == kFlag)
-        fixed_left -= obs.captured[static_cast<std::size_t>(enemy)][static_cast<std::size_t>(r)];
+    const auto& lost = obs.captured[static_cast<std::size_t>(enemy)];
+    int fixed_left = 2 - lost[kBomb] - lost[kFlag];
     for (int c = 0; c < kCells; ++c) {
       const Piece& p = cell(c);
       if (p.owner != enemy || c == to) continue;

@@ -351,43 +351,41 @@ int pick_weighted(const double* weight, int n, Rng& rng) {
   return n - 1;
 }
 
-}  // namespace
-
-// The hidden Bomb and Flag (`fixed`: either, both or none) to distinct
-// unmoved squares, a pair (b, f) with probability in proportion to
-// w(b) w(f): the Flag first by its marginal, w(f) times the weight left for
-// the Bomb, then the Bomb among the other squares.
-void State::place_weighted(State& s, const FixedVector<Rank, 8>& fixed,
-                           const FixedVector<int, 8>& flag_squares,
-                           const FixedVector<int, 8>& unmoved, const std::array<double, kCells>& w,
-                           Rng& rng, std::array<bool, kCells>& taken) {
+// Squares for the hidden Bomb and Flag (either, both or none) among the
+// unmoved ones, a pair (b, f) with probability in proportion to w(b) w(f):
+// the Flag first by its marginal, w(f) times the weight left for the Bomb,
+// then the Bomb among the other squares. -1 for a rank not hidden.
+struct FixedSquares {
+  int bomb = -1, flag = -1;
+};
+FixedSquares pick_fixed(bool bomb, bool flag, const FixedVector<int, 8>& flag_squares,
+                        const FixedVector<int, 8>& unmoved, const std::array<double, kCells>& w,
+                        Rng& rng) {
   const auto weight = [&w](int c) { return std::max(w[static_cast<std::size_t>(c)], 1e-300); };
-  const bool flag = std::find(fixed.begin(), fixed.end(), kFlag) != fixed.end();
-  const bool bomb = std::find(fixed.begin(), fixed.end(), kBomb) != fixed.end();
   double all = 0;
   for (int c : unmoved) all += weight(c);
   double odds[8];
+  FixedSquares out;
   if (flag) {
     for (std::size_t i = 0; i < flag_squares.size(); ++i) {
       const double wf = weight(flag_squares[i]);
       odds[i] = bomb ? wf * std::max(all - wf, 0.0) : wf;
     }
-    const int f = flag_squares[static_cast<std::size_t>(
+    out.flag = flag_squares[static_cast<std::size_t>(
         pick_weighted(odds, static_cast<int>(flag_squares.size()), rng))];
-    taken[static_cast<std::size_t>(f)] = true;
-    s.cells_[static_cast<std::size_t>(f)].rank = kFlag;
   }
   if (bomb) {
     FixedVector<int, 8> open;
     for (int c : unmoved)
-      if (!taken[static_cast<std::size_t>(c)]) open.push_back(c);
+      if (c != out.flag) open.push_back(c);
     for (std::size_t i = 0; i < open.size(); ++i) odds[i] = weight(open[i]);
-    const int b =
+    out.bomb =
         open[static_cast<std::size_t>(pick_weighted(odds, static_cast<int>(open.size()), rng))];
-    taken[static_cast<std::size_t>(b)] = true;
-    s.cells_[static_cast<std::size_t>(b)].rank = kBomb;
   }
+  return out;
 }
+
+}  // namespace
 
 State State::deal(const Observation& obs, Rng& rng, Setups prior,
                   const std::array<double, kCells>* fixed_weight) {
@@ -455,8 +453,17 @@ State State::deal(const Observation& obs, Rng& rng, Setups prior,
     for (Rank r : fixed)
       if (r != kFlag || flag_squares.empty()) place(r, unmoved);
   } else {
-    place_weighted(s, fixed, flag_squares.empty() ? unmoved : flag_squares, unmoved, *fixed_weight,
-                   rng, taken);
+    const auto has = [&fixed](Rank r) {
+      return std::find(fixed.begin(), fixed.end(), r) != fixed.end();
+    };
+    const FixedSquares f =
+        pick_fixed(has(kBomb), has(kFlag), flag_squares.empty() ? unmoved : flag_squares, unmoved,
+                   *fixed_weight, rng);
+    for (const auto& [cell, rank] : {std::pair{f.bomb, kBomb}, std::pair{f.flag, kFlag}}) {
+      if (cell < 0) continue;
+      taken[static_cast<std::size_t>(cell)] = true;
+      s.cells_[static_cast<std::size_t>(cell)].rank = rank;
+    }
   }
   FixedVector<int, 8> rest;
   for (int c : unknown)

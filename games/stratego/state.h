@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <string>
 
-#include "core/fixed_vector.h"
 #include "games/game.h"
 
 namespace arbor::stratego {
@@ -169,11 +168,6 @@ class State {
   bool shuttle_forbidden(int from, int to) const;
   void finish_if_stuck();
   void mark_setup();
-  static void place_weighted(State& s, const FixedVector<Rank, 8>& fixed,
-                             const FixedVector<int, 8>& flag_squares,
-                             const FixedVector<int, 8>& unmoved,
-                             const std::array<double, kCells>& weight, Rng& rng,
-                             std::array<bool, kCells>& taken);
 
   std::array<Piece, kCells> cells_{};
   std::array<std::array<std::int8_t, 13>, 2> captured_{};

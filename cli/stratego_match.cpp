@@ -31,11 +31,11 @@ double real_number(const std::string& text) {
   }
 }
 
-// KIND, KIND:PLAYOUTS, or KIND:key=value,key=value with the keys playouts,
-// deals (PIMC's determinizations), depth (playout plies before the
-// material value), rollout (captures or random), c (UCB1's exploration) and
-// opponent (sighted or blind: whether SO-ISMCTS's opponent chooses knowing
-// the piece it moves).
+// KIND (a bot, or the oracle), KIND:PLAYOUTS, or KIND:key=value,key=value
+// with the keys playouts, deals (PIMC's determinizations), depth (playout
+// plies before the material value), rollout (captures or random), c (UCB1's
+// exploration), opponent (sighted or blind: whether SO-ISMCTS's opponent
+// chooses knowing the piece it moves) and stillness.
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
                            stratego::State::Setups setups) {
   StrategoBotSettings s;
@@ -86,9 +86,28 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
       }
     }
   }
-  make_stratego_bot(s);  // refuses an unknown kind before any game
+  if (s.kind != "oracle") make_stratego_bot(s);  // refuses an unknown kind before any game
   return s;
 }
+
+// A seat at the table: a bot handed its observation, or the oracle handed
+// the state.
+class Seat {
+ public:
+  explicit Seat(const StrategoBotSettings& s) {
+    if (s.kind == "oracle")
+      oracle_ = std::make_unique<OracleStrategoBot>(s);
+    else
+      bot_ = make_stratego_bot(s);
+  }
+  Action choose(const stratego::State& state) {
+    return oracle_ ? oracle_->choose(state) : bot_->choose(state.observation(state.to_move()));
+  }
+
+ private:
+  std::unique_ptr<StrategoBot> bot_;
+  std::unique_ptr<OracleStrategoBot> oracle_;
+};
 
 }  // namespace
 
@@ -102,13 +121,11 @@ double run_stratego_match(const StrategoMatchConfig& cfg) {
     Rng setup(cfg.seed * 1'000'003 + static_cast<std::uint64_t>(g / 2));
     stratego::State state = stratego::State::random(setup, setups);
     const bool a_red = g % 2 == 0;
-    auto a = make_stratego_bot(
-        bot_of(cfg.a, cfg.playouts, cfg.seed * 7 + static_cast<std::uint64_t>(g), setups));
-    auto b = make_stratego_bot(
-        bot_of(cfg.b, cfg.playouts, cfg.seed * 11 + static_cast<std::uint64_t>(g), setups));
-    StrategoBot* seat[2] = {a_red ? a.get() : b.get(), a_red ? b.get() : a.get()};
+    Seat a(bot_of(cfg.a, cfg.playouts, cfg.seed * 7 + static_cast<std::uint64_t>(g), setups));
+    Seat b(bot_of(cfg.b, cfg.playouts, cfg.seed * 11 + static_cast<std::uint64_t>(g), setups));
+    Seat* seat[2] = {a_red ? &a : &b, a_red ? &b : &a};
     while (!state.is_terminal()) {
-      const Action m = seat[state.to_move()]->choose(state.observation(state.to_move()));
+      const Action m = seat[state.to_move()]->choose(state);
       ARBOR_CHECK(state.is_legal(m));
       state.apply(m);
     }

@@ -8,7 +8,8 @@
 namespace arbor::cli {
 
 struct StrategoMatchConfig {
-  // "random", "greedy", "pimc", "ismcts", optionally ":PLAYOUTS" or
+  // "random", "greedy", "pimc", "ismcts" or "oracle" (UCT that sees the
+  // true state: the bound), optionally ":PLAYOUTS" or
   // ":key=value,..." (playouts, deals, depth, rollout=captures|random)
   std::string a, b;
   int games = 200;

@@ -4,6 +4,8 @@
 //   greedy  - takes known weaker pieces, keeps clear of known stronger ones;
 //   pimc    - determinized UCT over dealt states;
 //   ismcts  - single-observer information-set MCTS.
+// Apart from them, the oracle (UCT seeing the true state) measures how much
+// the hidden ranks are worth.
 #pragma once
 
 #include <memory>
@@ -160,12 +162,37 @@ class IsmctsStrategoBot final : public StrategoBot {
   stratego::StillnessBelief belief_;
 };
 
+// Not a player: UCT on the true state, the opponent's hidden ranks in
+// sight. What it scores against a bot bounds what any fair bot can score
+// there (the worth of the hidden information), so it is handed the state,
+// and only `arbor match` seats it.
+class OracleStrategoBot {
+ public:
+  explicit OracleStrategoBot(const StrategoBotSettings& s) : s_(s), rng_(s.seed) {}
+  Action choose(const stratego::State& truth) {
+    SearchConfig c;
+    c.rule = SelectionRule::kUcb1;
+    c.c_uct = static_cast<float>(s_.c_uct > 0 ? s_.c_uct : kPimcExploration);
+    c.max_memory = std::size_t{64} << 20;
+    const Deal<stratego::State> deal = [&truth](Rng&) { return truth; };
+    return pimc_search<stratego::State>(
+        deal, 1, s_.playouts, c,
+        CutoffRolloutEvaluator<stratego::State>{s_.rollout_depth, s_.informed_rollouts}, rng_);
+  }
+
+ private:
+  StrategoBotSettings s_;
+  Rng rng_;
+};
+
 // Throws ConfigError for an unknown kind.
 inline std::unique_ptr<StrategoBot> make_stratego_bot(const StrategoBotSettings& s) {
   if (s.kind == "random") return std::make_unique<RandomStrategoBot>(s.seed);
   if (s.kind == "greedy") return std::make_unique<GreedyStrategoBot>(s.seed);
   if (s.kind == "pimc") return std::make_unique<PimcStrategoBot>(s);
   if (s.kind == "ismcts" || s.kind == "uct") return std::make_unique<IsmctsStrategoBot>(s);
+  if (s.kind == "oracle")
+    throw ConfigError("the oracle sees the hidden ranks: only `arbor match` seats it");
   throw ConfigError("no Stratego bot '" + s.kind + "' (random, greedy, pimc, ismcts)");
 }
 

@@ -47,4 +47,4 @@ add_test(NAME Tools.StrategoLadderReadsEveryRung
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stratego_ladder 4 30 uniform)
 set_tests_properties(Tools.StrategoLadderReadsEveryRung PROPERTIES
   ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>"
-  PASS_REGULAR_EXPRESSION "b \\(random\\).*70%.*b \\(greedy\\).*70%.*b \\(pimc\\).*70%.*b \\(greedy\\).*for reference")
+  PASS_REGULAR_EXPRESSION "b \\(random\\).*70%.*b \\(greedy\\).*70%.*b \\(pimc\\).*70%.*b \\(greedy\\).*for reference.*a \\(oracle\\).*the bound")

@@ -100,6 +100,33 @@ TEST(StrategoBots, SearchesKnowWhereAGuardedSetupHidesTheFlag) {
   }
 }
 
+TEST(StrategoBots, TheOracleTakesTheFlagNoObservationCanTellFromTheBomb) {
+  // Blue's unmoved pieces are a6 and c6, its Bomb and Flag in either order:
+  // every deal puts the Flag on each half the time, and the Marshal on b6
+  // wins on the Flag and dies on the Bomb. The oracle sees which is which.
+  for (const auto& [board, flag_move] : std::vector<std::pair<const char*, const char*>>{
+           {"bB rM bF . . b3 ", "b6-c6"}, {"bF rM bB . . b3 ", "b6-a6"}}) {
+    State s = State::from_board(std::string(board) +
+                                ". . . . . . "
+                                ". ~ . . ~ . "
+                                ". ~ . . ~ . "
+                                ". . . . . . "
+                                "r2 . . . . rF");
+    s.apply(*s.parse_action("a1-b1"));
+    s.apply(*s.parse_action("f6-f5"));  // the Miner moves: not the Flag
+    StrategoBotSettings cfg;
+    cfg.kind = "oracle";
+    cfg.playouts = 400;
+    OracleStrategoBot oracle(cfg);
+    EXPECT_EQ(s.action_to_string(oracle.choose(s)), flag_move);
+  }
+  EXPECT_THROW(make_stratego_bot({.kind = "oracle"}), ConfigError);  // not a player
+  const auto m = testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                                       "oracle:40", "--white", "pimc:40", "--games", "2"});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("a (oracle:40) against b (pimc:40)"), std::string::npos) << m.out;
+}
+
 TEST(StrategoBots, GreedyBeatsRandomInSeatSwappedPairs) {
   const double score = run_stratego_match({"greedy", "random", 60, 100, 3});
   EXPECT_GT(score, 0.6);

@@ -174,6 +174,7 @@ class OracleStrategoBot {
     c.rule = SelectionRule::kUcb1;
     c.c_uct = static_cast<float>(s_.c_uct > 0 ? s_.c_uct : kPimcExploration);
     c.max_memory = std::size_t{64} << 20;
+    // One deal, and it is the truth: plain UCT with PIMC's settings.
     const Deal<stratego::State> deal = [&truth](Rng&) { return truth; };
     return pimc_search<stratego::State>(
         deal, 1, s_.playouts, c,

@@ -42,6 +42,20 @@ struct StrategoBotSettings {
   std::uint64_t seed = 1;
 };
 
+// The leaf values of the searchers: cut-off rollouts, then material.
+inline CutoffRolloutEvaluator<stratego::State> rollouts(const StrategoBotSettings& s) {
+  return {s.rollout_depth, s.informed_rollouts};
+}
+
+// The UCT that PIMC runs on each deal.
+inline SearchConfig uct_config(const StrategoBotSettings& s) {
+  SearchConfig c;
+  c.rule = SelectionRule::kUcb1;
+  c.c_uct = static_cast<float>(s.c_uct > 0 ? s.c_uct : kPimcExploration);
+  c.max_memory = std::size_t{64} << 20;
+  return c;
+}
+
 class StrategoBot {
  public:
   virtual ~StrategoBot() = default;
@@ -121,16 +135,11 @@ class PimcStrategoBot final : public StrategoBot {
       : s_(s), rng_(s.seed), belief_(s.stillness) {}
   Action choose(const stratego::Observation& obs) override {
     belief_.observe(obs);
-    SearchConfig c;
-    c.rule = SelectionRule::kUcb1;
-    c.c_uct = static_cast<float>(s_.c_uct > 0 ? s_.c_uct : kPimcExploration);
-    c.max_memory = std::size_t{64} << 20;
     const Deal<stratego::State> deal = [&obs, this](Rng& r) {
       return belief_.deal(obs, r, s_.setups);
     };
-    return pimc_search<stratego::State>(
-        deal, s_.determinizations, s_.playouts, c,
-        CutoffRolloutEvaluator<stratego::State>{s_.rollout_depth, s_.informed_rollouts}, rng_);
+    return pimc_search<stratego::State>(deal, s_.determinizations, s_.playouts, uct_config(s_),
+                                        rollouts(s_), rng_);
   }
 
  private:
@@ -144,8 +153,7 @@ class IsmctsStrategoBot final : public StrategoBot {
   explicit IsmctsStrategoBot(const StrategoBotSettings& s)
       : s_(s),
         rng_(s.seed),
-        search_(CutoffRolloutEvaluator<stratego::State>{s.rollout_depth, s.informed_rollouts},
-                s.c_uct > 0 ? s.c_uct : kIsmctsExploration, s.sighted_opponent),
+        search_(rollouts(s), s.c_uct > 0 ? s.c_uct : kIsmctsExploration, s.sighted_opponent),
         belief_(s.stillness) {}
   Action choose(const stratego::Observation& obs) override {
     belief_.observe(obs);
@@ -170,15 +178,9 @@ class OracleStrategoBot {
  public:
   explicit OracleStrategoBot(const StrategoBotSettings& s) : s_(s), rng_(s.seed) {}
   Action choose(const stratego::State& truth) {
-    SearchConfig c;
-    c.rule = SelectionRule::kUcb1;
-    c.c_uct = static_cast<float>(s_.c_uct > 0 ? s_.c_uct : kPimcExploration);
-    c.max_memory = std::size_t{64} << 20;
     // One deal, and it is the truth: plain UCT with PIMC's settings.
     const Deal<stratego::State> deal = [&truth](Rng&) { return truth; };
-    return pimc_search<stratego::State>(
-        deal, 1, s_.playouts, c,
-        CutoffRolloutEvaluator<stratego::State>{s_.rollout_depth, s_.informed_rollouts}, rng_);
+    return pimc_search<stratego::State>(deal, 1, s_.playouts, uct_config(s_), rollouts(s_), rng_);
   }
 
  private:

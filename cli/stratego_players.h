@@ -171,9 +171,10 @@ class IsmctsStrategoBot final : public StrategoBot {
 };
 
 // Not a player: UCT on the true state, the opponent's hidden ranks in
-// sight. What it scores against a bot bounds what any fair bot can score
-// there (the worth of the hidden information), so it is handed the state,
-// and only `arbor match` seats it.
+// sight. What it scores against a bot is what the hidden information is
+// worth to these searches there: the ceiling for the fair bots, which see
+// less and search no better. So it is handed the state, and only
+// `arbor match` seats it.
 class OracleStrategoBot {
  public:
   explicit OracleStrategoBot(const StrategoBotSettings& s) : s_(s), rng_(s.seed) {}

@@ -31,6 +31,25 @@ double real_number(const std::string& text) {
   }
 }
 
+// A seat at the table: a bot handed its observation, or the oracle handed
+// the state.
+class Seat {
+ public:
+  explicit Seat(const StrategoBotSettings& s) {
+    if (s.kind == "oracle")
+      oracle_ = std::make_unique<OracleStrategoBot>(s);
+    else
+      bot_ = make_stratego_bot(s);
+  }
+  Action choose(const stratego::State& state) {
+    return oracle_ ? oracle_->choose(state) : bot_->choose(state.observation(state.to_move()));
+  }
+
+ private:
+  std::unique_ptr<StrategoBot> bot_;
+  std::unique_ptr<OracleStrategoBot> oracle_;
+};
+
 // KIND (a bot, or the oracle), KIND:PLAYOUTS, or KIND:key=value,key=value
 // with the keys playouts, deals (PIMC's determinizations), depth (playout
 // plies before the material value), rollout (captures or random), c (UCB1's
@@ -86,28 +105,9 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
       }
     }
   }
-  if (s.kind != "oracle") make_stratego_bot(s);  // refuses an unknown kind before any game
+  Seat{s};  // refuses an unknown kind before any game
   return s;
 }
-
-// A seat at the table: a bot handed its observation, or the oracle handed
-// the state.
-class Seat {
- public:
-  explicit Seat(const StrategoBotSettings& s) {
-    if (s.kind == "oracle")
-      oracle_ = std::make_unique<OracleStrategoBot>(s);
-    else
-      bot_ = make_stratego_bot(s);
-  }
-  Action choose(const stratego::State& state) {
-    return oracle_ ? oracle_->choose(state) : bot_->choose(state.observation(state.to_move()));
-  }
-
- private:
-  std::unique_ptr<StrategoBot> bot_;
-  std::unique_ptr<OracleStrategoBot> oracle_;
-};
 
 }  // namespace
 

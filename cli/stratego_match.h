@@ -10,7 +10,8 @@ namespace arbor::cli {
 struct StrategoMatchConfig {
   // "random", "greedy", "pimc", "ismcts" or "oracle" (UCT that sees the
   // true state: the bound), optionally ":PLAYOUTS" or
-  // ":key=value,..." (playouts, deals, depth, rollout=captures|random)
+  // ":key=value,..." (playouts, deals, depth, rollout=captures|random, c,
+  // opponent=sighted|blind, stillness)
   std::string a, b;
   int games = 200;
   int playouts = 2000;

@@ -139,8 +139,20 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
     const PlaneShape p = start.plane_shape();
     nn::check_compatible(init, c.init_model, p.planes, p.height, p.width, start.num_actions(),
                          tag_of(start));
-    write_model(store, *init.net, nullptr, 0, c.db, start, true,
-                "initial: copy of " + c.init_model + " sha256=" + init_digest);
+    std::string how = "initial: copy of " + c.init_model + " sha256=" + init_digest;
+    // A supervised policy trained before its value head was frozen has a
+    // head of all but zero weights: it answers a constant and does not learn.
+    if (init.net->value_head_collapsed()) {
+      Rng rng(static_cast<std::uint64_t>(c.seed));
+      init.net->reinit_value_head(rng);
+      how += " value_head=reinitialised";
+      std::fprintf(stderr,
+                   "init-model: %s: the value head has collapsed (a layer of weights all below "
+                   "1e-6: it answers a constant and does not learn); generation 0 gets a value "
+                   "head drawn afresh\n",
+                   c.init_model.c_str());
+    }
+    write_model(store, *init.net, nullptr, 0, c.db, start, true, how);
   } else {
     Rng rng(static_cast<std::uint64_t>(c.seed));
     nn::PolicyValueNet<float> net(net_config_of(start, c.preset));

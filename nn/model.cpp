@@ -105,15 +105,49 @@ PolicyValueNet<T>::PolicyValueNet(const NetConfig& config) : config_(config) {
 }
 
 template <class T>
+void PolicyValueNet<T>::init_tensor(Tensor<T>& t, Rng& rng) {
+  std::size_t fan_in = 1;
+  for (std::size_t d = 1; d < t.shape.size(); ++d) fan_in *= static_cast<std::size_t>(t.shape[d]);
+  // tanh after value.fc2: unit gain; ReLU elsewhere: He's factor 2.
+  const double gain = t.name == "value.fc2.weight" ? 1.0 : 2.0;
+  const double std = std::sqrt(gain / static_cast<double>(fan_in));
+  for (T& v : t.value) v = static_cast<T>(std * normal(rng));
+}
+
+template <class T>
 void PolicyValueNet<T>::init(Rng& rng) {
+  for (Tensor<T>& t : tensors_)
+    if (t.decay) init_tensor(t, rng);  // biases and BatchNorm keep their neutral values
+  weights_changed();
+}
+
+template <class T>
+void PolicyValueNet<T>::freeze_prefix(const std::string& prefix, bool frozen) {
+  for (Tensor<T>& t : tensors_)
+    if (t.name.starts_with(prefix)) t.frozen = frozen;
+}
+
+template <class T>
+bool PolicyValueNet<T>::value_head_collapsed() const {
+  // Healthy weights are of order 1 / sqrt(fan-in), 0.01 and more here.
+  for (int id : {value_conv_, value_fc1_w_, value_fc2_w_}) {
+    bool all_tiny = true;
+    for (T v : tensors_[id].value) all_tiny = all_tiny && std::abs(static_cast<double>(v)) < 1e-6;
+    if (all_tiny) return true;
+  }
+  return false;
+}
+
+template <class T>
+void PolicyValueNet<T>::reinit_value_head(Rng& rng) {
   for (Tensor<T>& t : tensors_) {
-    if (!t.decay) continue;  // biases and BatchNorm keep their neutral values
-    std::size_t fan_in = 1;
-    for (std::size_t d = 1; d < t.shape.size(); ++d) fan_in *= static_cast<std::size_t>(t.shape[d]);
-    // tanh after value.fc2: unit gain; ReLU elsewhere: He's factor 2.
-    const double gain = t.name == "value.fc2.weight" ? 1.0 : 2.0;
-    const double std = std::sqrt(gain / static_cast<double>(fan_in));
-    for (T& v : t.value) v = static_cast<T>(std * normal(rng));
+    if (!t.name.starts_with("value.")) continue;
+    if (t.decay) {
+      init_tensor(t, rng);
+    } else {
+      const bool one = t.name.ends_with(".gamma") || t.name.ends_with(".var");
+      std::fill(t.value.begin(), t.value.end(), T(one ? 1 : 0));
+    }
   }
   weights_changed();
 }
@@ -162,7 +196,7 @@ template <class T>
 double PolicyValueNet<T>::l2_penalty(double c) const {
   double sum = 0;
   for (const Tensor<T>& t : tensors_)
-    if (t.decay)
+    if (t.decay && !t.frozen)
       for (T v : t.value) sum += static_cast<double>(v) * static_cast<double>(v);
   return c * sum;
 }
@@ -170,7 +204,7 @@ double PolicyValueNet<T>::l2_penalty(double c) const {
 template <class T>
 void PolicyValueNet<T>::add_l2_gradient(double c) {
   for (Tensor<T>& t : tensors_)
-    if (t.decay)
+    if (t.decay && !t.frozen)
       for (std::size_t i = 0; i < t.size(); ++i) t.grad[i] += static_cast<T>(2 * c) * t.value[i];
 }
 
@@ -199,6 +233,7 @@ void PolicyValueNet<T>::norm_forward(Norm& bn, const Buffer<T>& x, int rows, int
       mean[c] = static_cast<T>(sum[c]);
       inv[c] = static_cast<T>(1.0 / std::sqrt(var + kBatchNormEpsilon));
       const double unbiased = rows > 1 ? sq[c] / (rows - 1) : var;
+      if (tensors_[bn.mean].frozen) continue;
       run_mean[c] =
           static_cast<T>((1 - kBatchNormMomentum) * run_mean[c] + kBatchNormMomentum * sum[c]);
       run_var[c] =

@@ -57,8 +57,23 @@ class PolicyValueNet {
   void backward(std::span<const T> dlogits, std::span<const T> dvalues);
   void zero_grad();
 
-  // c * sum of squares of the decayed weights; add_l2_gradient adds its
-  // gradient (2 c w) to the grads.
+  // Freezes (or thaws) every tensor of the policy or the value head. A
+  // supervised policy is trained with its value head frozen, so that the
+  // head keeps its initial weights: left to the L2 term alone, Adam drives
+  // them to zero within a few thousand steps, and a head of zero weights
+  // cannot learn again (each layer's gradient is a product of the other
+  // layers' weights).
+  void freeze_policy_head(bool frozen) { freeze_prefix("policy.", frozen); }
+  void freeze_value_head(bool frozen) { freeze_prefix("value.", frozen); }
+  // True if a weight layer of the value head is all (near) zero: the head
+  // answers a constant and training cannot revive it.
+  bool value_head_collapsed() const;
+  // Draws the value head's weights afresh as init() does, its BatchNorm the
+  // identity again.
+  void reinit_value_head(Rng& rng);
+
+  // c * sum of squares of the decayed, unfrozen weights; add_l2_gradient adds
+  // its gradient (2 c w) to the grads.
   double l2_penalty(double c) const;
   void add_l2_gradient(double c);
 
@@ -80,6 +95,8 @@ class PolicyValueNet {
   };
 
   int add(const std::string& name, std::vector<int> shape, bool trainable, bool decay);
+  void freeze_prefix(const std::string& prefix, bool frozen);
+  void init_tensor(Tensor<T>& t, Rng& rng);
   Norm add_norm(const std::string& prefix, int channels);
   Conv add_conv3(const std::string& name, int cin, int cout);
   void norm_forward(Norm& bn, const Buffer<T>& x, int rows, int channels, Buffer<T>& y,

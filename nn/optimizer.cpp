@@ -67,7 +67,8 @@ double Optimizer::step(PolicyValueNet<float>& net) {
 double Optimizer::step(std::vector<Tensor<float>>& tensors) {
   double sq = 0;
   for (const Tensor<float>& t : tensors)
-    for (float g : t.grad) sq += static_cast<double>(g) * g;
+    if (!t.frozen)
+      for (float g : t.grad) sq += static_cast<double>(g) * g;
   const double norm = std::sqrt(sq);
   const float scale = config_.clip_norm > 0 && norm > config_.clip_norm
                           ? static_cast<float>(config_.clip_norm / norm)
@@ -77,7 +78,7 @@ double Optimizer::step(std::vector<Tensor<float>>& tensors) {
   if (config_.weight_decay > 0) {
     const auto keep = static_cast<float>(1 - lr * config_.weight_decay);
     for (Tensor<float>& t : tensors)
-      if (t.trainable() && t.decay)
+      if (t.trainable() && t.decay && !t.frozen)
         for (float& w : t.value) w *= keep;
   }
   std::size_t slot = 0;
@@ -90,6 +91,10 @@ double Optimizer::step(std::vector<Tensor<float>>& tensors) {
     const auto inv_c2 = static_cast<float>(1 / c2), eps = static_cast<float>(config_.epsilon);
     for (Tensor<float>& t : tensors) {
       if (!t.trainable()) continue;
+      if (t.frozen) {
+        slot += static_cast<std::size_t>(k);
+        continue;
+      }
       Buffer<float>& m = state_[slot];
       Buffer<float>& v = state_[slot + 1];
       for (std::size_t i = 0; i < t.size(); ++i) {
@@ -104,6 +109,10 @@ double Optimizer::step(std::vector<Tensor<float>>& tensors) {
     const auto mu = static_cast<float>(config_.momentum);
     for (Tensor<float>& t : tensors) {
       if (!t.trainable()) continue;
+      if (t.frozen) {
+        slot += static_cast<std::size_t>(k);
+        continue;
+      }
       Buffer<float>& vel = state_[slot];
       for (std::size_t i = 0; i < t.size(); ++i) {
         vel[i] = mu * vel[i] + t.grad[i] * scale;

@@ -41,6 +41,9 @@ StepReport train_step(PolicyValueNet<float>& net, Optimizer& optimizer, const Tr
   thread_local Outputs o;
   StepReport report;
   report.learning_rate = optimizer.learning_rate();
+  // A head whose loss term is off is left exactly as it was.
+  net.freeze_policy_head(batch.policy_weight == 0);
+  net.freeze_value_head(batch.value_weight == 0);
   report.loss = forward_loss(net, batch, l2, true, o);
   net.zero_grad();
   net.backward(o.dlogits, o.dvalues);

@@ -31,7 +31,8 @@ struct StepReport {
   double learning_rate = 0;
 };
 
-// Forward in training mode, loss, backward, L2 as weight decay, update.
+// Forward in training mode, loss, backward, L2 as weight decay, update. A
+// head whose loss weight is 0 is frozen: the step leaves it exactly as it was.
 StepReport train_step(PolicyValueNet<float>& net, Optimizer& optimizer, const TrainingBatch& batch,
                       double l2);
 

@@ -1,6 +1,7 @@
 // Training end to end: the net learns tic-tac-toe's exact minimax targets;
 // folding BatchNorm for inference changes nothing; the same seed trains the
-// same weights; the learning-rate schedules have their defined shapes.
+// same weights; a head whose loss is off is left alone; the learning-rate
+// schedules have their defined shapes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -182,6 +183,112 @@ TEST(Training, GradientClippingBoundsTheStep) {
         moved += dlt * dlt;
       }
   EXPECT_NEAR(std::sqrt(moved), 1e-3, 1e-5);  // lr 1 x the clipped norm
+}
+
+bool in_head(const Tensor<float>& t, const std::string& prefix) {
+  return t.name.starts_with(prefix);
+}
+
+// A supervised policy trains with value weight 0, a value net with policy
+// weight 0: the head whose loss is off keeps its weights bit for bit, its
+// BatchNorm's running statistics too, under Adam with an L2 term, Adam with
+// decoupled decay and SGD with momentum. Left to the L2 term under Adam, the
+// value head of the 9x9 SL policy in models/ had fallen below 1e-14 after its
+// 4,000 steps.
+TEST(Training, AHeadWhoseLossIsOffKeepsItsWeightsExactly) {
+  const Dataset d = tictactoe_dataset(64);
+  struct Setting {
+    OptimizerKind kind;
+    double l2, weight_decay;
+  };
+  for (const Setting& setting :
+       {Setting{OptimizerKind::kAdam, 1e-4, 0}, Setting{OptimizerKind::kAdam, 0, 0.01},
+        Setting{OptimizerKind::kSgd, 1e-4, 0}})
+    for (const std::string off : {"value.", "policy."}) {
+      SCOPED_TRACE(off + (setting.kind == OptimizerKind::kAdam ? " adam" : " sgd"));
+      Rng rng(11);
+      PolicyValueNet<float> net(d.config);
+      net.init(rng);
+      OptimizerConfig oc;
+      oc.kind = setting.kind;
+      oc.lr.base = 1e-2;
+      oc.weight_decay = setting.weight_decay;
+      Optimizer opt(oc, net);
+      const auto before = net.tensors();
+      for (int step = 0; step < 200; ++step) {
+        TrainingBatch b = sample(d.all, d.config, 16, rng);
+        (off == "value." ? b.value_weight : b.policy_weight) = 0;
+        train_step(net, opt, b, setting.l2);
+      }
+      int frozen = 0, moved = 0;
+      for (std::size_t i = 0; i < before.size(); ++i) {
+        const Tensor<float>& t = net.tensors()[i];
+        if (in_head(t, off)) {
+          EXPECT_EQ(t.value, before[i].value) << t.name;
+          ++frozen;
+        } else if (t.trainable() && in_head(t, off == "value." ? "policy." : "value.")) {
+          moved += t.value != before[i].value;
+        }
+      }
+      EXPECT_EQ(frozen, off == "value." ? 9 : 7);  // a conv, a BatchNorm, the FC layers
+      EXPECT_GE(moved, 4);                         // the other head learnt
+
+      // Both weights on again: the frozen head learns with the rest.
+      const auto kept = net.tensors();
+      train_step(net, opt, sample(d.all, d.config, 16, rng), setting.l2);
+      for (std::size_t i = 0; i < kept.size(); ++i) {
+        if (in_head(kept[i], off) && kept[i].decay) {
+          EXPECT_NE(net.tensors()[i].value, kept[i].value) << kept[i].name;
+        }
+      }
+    }
+}
+
+// Why it matters: a value head of zero weights answers a constant, and no
+// training revives it, since each of its layers' gradients carries the other
+// layers' weights (only the output bias moves); value_head_collapsed() tells,
+// and a head drawn afresh learns the targets. The SL policy's head, at 1e-14
+// and below, did not learn again in 18 generations of the Zero loop.
+TEST(Training, ACollapsedValueHeadCannotLearnUntilDrawnAfresh) {
+  const Dataset d = tictactoe_dataset(300);
+  double mean = 0, variance = 0;  // the best a constant can do is the variance
+  for (int i = 0; i < d.all.size; ++i) mean += d.all.value[i] / d.all.size;
+  for (int i = 0; i < d.all.size; ++i)
+    variance += (d.all.value[i] - mean) * (d.all.value[i] - mean) / d.all.size;
+  ASSERT_GT(variance, 0.3);
+
+  Rng rng(3);
+  PolicyValueNet<float> net(d.config);
+  net.init(rng);
+  EXPECT_FALSE(net.value_head_collapsed());
+  for (float& w : net.tensor("value.fc2.weight").value) w *= 1e-20f;
+  EXPECT_TRUE(net.value_head_collapsed());  // one layer this small is enough
+  for (const char* name : {"value.conv.weight", "value.fc1.weight", "value.fc2.weight"})
+    for (float& w : net.tensor(name).value) w = 0;
+  net.weights_changed();
+  EXPECT_TRUE(net.value_head_collapsed());
+
+  OptimizerConfig oc;
+  oc.kind = OptimizerKind::kAdam;
+  oc.lr.base = 3e-3;
+  const auto train = [&](int steps) {
+    Optimizer opt(oc, net);
+    for (int step = 0; step < steps; ++step)
+      train_step(net, opt, sample(d.all, d.config, 64, rng), 1e-4);
+    return evaluate_loss(net, d.all, 0).value;
+  };
+  const double stuck = train(400);
+  EXPECT_GT(stuck, 0.95 * variance);
+  EXPECT_TRUE(net.value_head_collapsed());
+
+  net.reinit_value_head(rng);
+  EXPECT_FALSE(net.value_head_collapsed());
+  EXPECT_EQ(net.tensor("value.bn.var").value[0], 1.0f);
+  EXPECT_EQ(net.tensor("value.fc2.bias").value[0], 0.0f);
+  const double learnt = train(400);
+  EXPECT_LT(learnt, 0.5 * variance);
+  std::printf("value loss: constant's best %.4f, collapsed head %.4f, drawn afresh %.4f\n",
+              variance, stuck, learnt);
 }
 
 Tensor<float> parameter(std::string name, std::vector<float> values, bool decay) {

@@ -230,6 +230,48 @@ TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
   EXPECT_EQ(open_store(db, false)->game_count(), 4);
 }
 
+// A warm start from a net whose value head has collapsed (as the shipped 9x9
+// SL policy's had, its weights driven to zero while only the policy
+// trained): generation 0 keeps the trunk and the policy and gets a value head
+// drawn afresh, which the loop then trains.
+TEST(Loop, InitModelWithACollapsedValueHeadGetsAFreshOne) {
+  testing::TempDir dir;
+  const std::string first = dir.file("first.sqlite");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "loop", "--db", first, "--iterations", "1",
+                                  "--games", "10", "--steps", "5", "--threshold", "0", "--threads",
+                                  "1", "--report-games", "0"})
+                .exit_code,
+            0);
+  nn::LoadedNet source = nn::load_net(open_store(first, false)->models()[1].path);
+  for (const char* name : {"value.conv.weight", "value.fc1.weight", "value.fc2.weight"})
+    for (float& w : source.net->tensor(name).value) w = 0;
+  source.net->weights_changed();
+  ASSERT_TRUE(source.net->value_head_collapsed());
+  const std::string init = dir.file("collapsed.arbnn");
+  nn::save_net(init, *source.net, source.tag);
+
+  const std::string db = dir.file("warm.sqlite");
+  const auto r = testing::run_process({ARBOR_BINARY, "loop", "--db", db, "--init-model", init,
+                                       "--iterations", "1", "--games", "4", "--steps", "5",
+                                       "--threads", "1", "--report-games", "0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the value head has collapsed"), std::string::npos) << r.err;
+  const auto models = open_store(db, false)->models();
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_NE(models[0].metrics.find("value_head=reinitialised"), std::string::npos)
+      << models[0].metrics;
+  const nn::LoadedNet zero = nn::load_net(models[0].path);
+  EXPECT_FALSE(zero.net->value_head_collapsed());
+  for (std::size_t i = 0; i < zero.net->tensors().size(); ++i) {
+    const auto& t = zero.net->tensors()[i];
+    if (!t.name.starts_with("value.")) {
+      EXPECT_EQ(t.value, source.net->tensors()[i].value) << t.name;  // the trunk, the policy
+    }
+  }
+  const nn::LoadedNet one = nn::load_net(models[1].path);
+  EXPECT_NE(one.net->tensor("value.fc1.weight").value, zero.net->tensor("value.fc1.weight").value);
+}
+
 // Workers started together on a new run: one makes generation 0, the
 // others load it (it used to be made twice, and all but one worker failed
 // on the duplicate or on a file written over by another seed's weights).

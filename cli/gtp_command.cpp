@@ -254,8 +254,8 @@ Command add_gtp_command(CLI::App& parent) {
   CLI::App* app = add_subcommand(
       parent, "gtp",
       "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers). Without --engine: "
-      "UCT; once a net ships as models/go9-zero.arbnn, Arbor-Zero with it on 9x9 (800 visits a "
-      "move unless --playouts) and UCT on other sizes");
+      "Arbor-Zero with the shipped net models/go9-zero.arbnn on 9x9 (800 visits a move unless "
+      "--playouts) and UCT on other sizes (UCT everywhere if the file is missing)");
   auto cfg = std::make_shared<GtpCommandConfig>();
   auto options = std::make_shared<Options>(*app);
   add_engine_options(*options, cfg->engine, "");

@@ -174,20 +174,26 @@ TEST(Loop, DamagedModelIsReportedAndTheRunGoesOnFromTheLastGoodOne) {
   EXPECT_EQ(models[2].generation, 2);
 }
 
+// One cycle of a small tic-tac-toe loop in `db`: the path of generation 1,
+// or "" if the loop failed.
+std::string one_trained_generation(const std::string& db) {
+  const auto r = testing::run_process({ARBOR_BINARY, "loop", "--db", db, "--iterations", "1",
+                                       "--games", "10", "--steps", "5", "--threshold", "0",
+                                       "--threads", "1", "--report-games", "0"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto models = open_store(db, false)->models();
+  return r.exit_code == 0 && models.size() == 2 ? models[1].path : std::string();
+}
+
 // A warm start: generation 0 of a new run is the given net, weights for
 // weights (its optimizer state dropped); the run resumes under the same
 // command, and refuses another net or one for another game.
 TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
   testing::TempDir dir;
   const std::string first = dir.file("first.sqlite");
-  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "loop", "--db", first, "--iterations", "1",
-                                  "--games", "10", "--steps", "5", "--threshold", "0", "--threads",
-                                  "1", "--report-games", "0"})
-                .exit_code,
-            0);
+  const std::string init = one_trained_generation(first);  // with its optimizer state
+  ASSERT_FALSE(init.empty());
   const auto trained = open_store(first, false)->models();
-  ASSERT_EQ(trained.size(), 2u);
-  const std::string init = trained[1].path;  // trained, with its optimizer state
 
   const std::string db = dir.file("warm.sqlite");
   const auto selfplay = [&](const std::string& model, const std::string& game) {
@@ -236,13 +242,9 @@ TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
 // drawn afresh, which the loop then trains.
 TEST(Loop, InitModelWithACollapsedValueHeadGetsAFreshOne) {
   testing::TempDir dir;
-  const std::string first = dir.file("first.sqlite");
-  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "loop", "--db", first, "--iterations", "1",
-                                  "--games", "10", "--steps", "5", "--threshold", "0", "--threads",
-                                  "1", "--report-games", "0"})
-                .exit_code,
-            0);
-  nn::LoadedNet source = nn::load_net(open_store(first, false)->models()[1].path);
+  const std::string trained = one_trained_generation(dir.file("first.sqlite"));
+  ASSERT_FALSE(trained.empty());
+  nn::LoadedNet source = nn::load_net(trained);
   for (const char* name : {"value.conv.weight", "value.fc1.weight", "value.fc2.weight"})
     for (float& w : source.net->tensor(name).value) w = 0;
   source.net->weights_changed();

@@ -66,7 +66,8 @@ class PolicyValueNet {
   void freeze_policy_head(bool frozen) { freeze_prefix("policy.", frozen); }
   void freeze_value_head(bool frozen) { freeze_prefix("value.", frozen); }
   // True if a weight layer of the value head is all (near) zero: the head
-  // answers a constant and training cannot revive it.
+  // answers (all but) a constant, and training revives it slowly if at all
+  // (the 9x9 SL policy's, at 1e-14 and below, did not move in 18 generations).
   bool value_head_collapsed() const;
   // Draws the value head's weights afresh as init() does, its BatchNorm the
   // identity again.

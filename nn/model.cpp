@@ -60,9 +60,16 @@ typename PolicyValueNet<T>::Norm PolicyValueNet<T>::add_norm(const std::string& 
   bn.beta = add(prefix + ".beta", {channels}, true, false);
   bn.mean = add(prefix + ".mean", {channels}, false, false);
   bn.var = add(prefix + ".var", {channels}, false, false);
-  std::fill(tensors_[bn.gamma].value.begin(), tensors_[bn.gamma].value.end(), T(1));
-  std::fill(tensors_[bn.var].value.begin(), tensors_[bn.var].value.end(), T(1));
+  reset_norm(bn);
   return bn;
+}
+
+template <class T>
+void PolicyValueNet<T>::reset_norm(const Norm& bn) {
+  for (int id : {bn.gamma, bn.beta, bn.mean, bn.var}) {
+    const T neutral = id == bn.gamma || id == bn.var ? T(1) : T(0);  // the identity
+    std::fill(tensors_[id].value.begin(), tensors_[id].value.end(), neutral);
+  }
 }
 
 template <class T>
@@ -140,15 +147,10 @@ bool PolicyValueNet<T>::value_head_collapsed() const {
 
 template <class T>
 void PolicyValueNet<T>::reinit_value_head(Rng& rng) {
-  for (Tensor<T>& t : tensors_) {
-    if (!t.name.starts_with("value.")) continue;
-    if (t.decay) {
-      init_tensor(t, rng);
-    } else {
-      const bool one = t.name.ends_with(".gamma") || t.name.ends_with(".var");
-      std::fill(t.value.begin(), t.value.end(), T(one ? 1 : 0));
-    }
-  }
+  for (int id : {value_conv_, value_fc1_w_, value_fc2_w_}) init_tensor(tensors_[id], rng);
+  for (int id : {value_fc1_b_, value_fc2_b_})
+    std::fill(tensors_[id].value.begin(), tensors_[id].value.end(), T(0));
+  reset_norm(value_bn_);
   weights_changed();
 }
 

@@ -99,6 +99,7 @@ class PolicyValueNet {
   void freeze_prefix(const std::string& prefix, bool frozen);
   void init_tensor(Tensor<T>& t, Rng& rng);
   Norm add_norm(const std::string& prefix, int channels);
+  void reset_norm(const Norm& bn);
   Conv add_conv3(const std::string& name, int cin, int cout);
   void norm_forward(Norm& bn, const Buffer<T>& x, int rows, int channels, Buffer<T>& y,
                     bool training);

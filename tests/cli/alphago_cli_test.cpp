@@ -161,11 +161,14 @@ TEST(AlphaGoCli, ExpertGamesImportSgfAndTheSlPolicy) {
     EXPECT_LT(std::stod(m[1]), std::stod(m[2])) << vt.out;
   }
   // The rollout-only estimate, by the rollout policy the store holds: a
-  // mean squared error of results in [-1, 1] lies in [0, 4].
+  // mean squared error of results in [-1, 1] lies in [0, 4], and 0 would
+  // mean 32 rollouts foretold every held-out result exactly. The sign is
+  // read too, so that a negative figure fails rather than missing the match.
   ASSERT_TRUE(std::regex_search(
-      vt.out, m, std::regex(R"(([0-9.]+) for the mean of 32 rollouts of the fast rollout policy)")))
+      vt.out, m,
+      std::regex(R"((-?[0-9.]+) for the mean of 32 rollouts of the fast rollout policy)")))
       << vt.out;
-  EXPECT_GE(std::stod(m[1]), 0.0);
+  EXPECT_GT(std::stod(m[1]), 0.0);
   EXPECT_LE(std::stod(m[1]), 4.0);
 
   auto store = selfplay::open_store(db, false);

@@ -17,14 +17,17 @@ TEST(RlCli, ListRunAndErrors) {
   testing::TempDir dir;
   const auto run = testing::run_process(
       {ARBOR_BINARY, "rl", "run", "cliff-walking", "--runs", "5", "--out", dir.path()});
-  EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.err;
+  // Seed 1's five runs land inside every published band: exit 0, and the
+  // closing line says so (exit 1 is for a figure outside its band).
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("every figure within its published band"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("SARSA return, episodes 401-500"), std::string::npos) << run.out;
   EXPECT_TRUE(std::filesystem::exists(dir.file("cliff-walking.csv")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("cliff-walking.svg")));
   // A deep-RL experiment also logs every training episode.
   const auto deep = testing::run_process(
       {ARBOR_BINARY, "rl", "run", "dqn-cliff-walking", "--runs", "2", "--out", dir.path()});
-  EXPECT_TRUE(deep.exit_code == 0 || deep.exit_code == 1) << deep.err;
+  EXPECT_EQ(deep.exit_code, 0) << deep.out << deep.err;
   EXPECT_NE(deep.out.find("share of DQN runs whose greedy path is 13 steps"), std::string::npos)
       << deep.out;
   EXPECT_TRUE(std::filesystem::exists(dir.file("dqn-cliff-walking-episodes.csv")));

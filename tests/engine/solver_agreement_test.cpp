@@ -44,10 +44,36 @@ int count_misses(const std::vector<Case>& cases, SearchConfig config, int playou
   return misses;
 }
 
-TEST(SolverAgreement, ThereAreManyUniqueBestPositions) {
-  // The set is large enough to mean something; its size is a property of
-  // the game, so a change here means the game or the solver broke.
-  EXPECT_GT(unique_best_positions().size(), 500u);
+TEST(SolverAgreement, TheMctsSolverProvesWhatBruteForceSays) {
+  // Position by position: every decisive tic-tac-toe position is proven
+  // with its exact value, and no drawn one is "proven" either way (the
+  // solver proves only wins and losses).
+  testing::Minimax<tictactoe::State> truth;
+  SearchConfig config;
+  config.seed = 13;
+  config.max_memory = 64 << 20;
+  Mcts<tictactoe::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
+  const auto positions = testing::reachable_positions(tictactoe::State{});
+#ifdef NDEBUG
+  const std::size_t stride = 1;
+#else
+  const std::size_t stride = 7;
+#endif
+  int decisive = 0, drawn = 0;
+  for (std::size_t i = 0; i < positions.size(); i += stride) {
+    const auto& s = positions[i];
+    const int value = static_cast<int>(truth.value(s));
+    mcts.set_root(s);
+    SearchLimits limits;
+    limits.playouts = 20000;
+    limits.stop_when_proven = true;
+    const SearchSummary r = mcts.search(limits);
+    EXPECT_EQ(r.root_proven, value) << "minimax value " << value << " in\n" << s.to_string();
+    ++(value == 0 ? drawn : decisive);
+  }
+  // Both kinds are there to be checked.
+  EXPECT_GT(decisive, 0);
+  EXPECT_GT(drawn, 0);
 }
 
 TEST(SolverAgreement, UctWith20kPlayoutsFindsTheOnlyGoodMove) {

@@ -62,9 +62,46 @@ TEST(Gtp, RepliesCarryIdsAndEndWithABlankLine) {
   EXPECT_EQ(e.handle_line("9"), "?9 missing command\n\n");
   EXPECT_EQ(e.handle_line("known_command genmove"), "= true\n\n");
   EXPECT_EQ(e.handle_line("known_command frobnicate"), "= false\n\n");
-  const std::string list = e.handle_line("list_commands");
-  for (const auto& c : gtp::known_commands())
-    EXPECT_NE(list.find("\n" + c + "\n") + list.find("= " + c + "\n"), 2 * std::string::npos) << c;
+  // Written out here, not taken from the engine's own table: a command
+  // dropped from the table or answered without being listed fails.
+  const std::vector<std::string> expected = {"protocol_version",
+                                             "name",
+                                             "version",
+                                             "known_command",
+                                             "list_commands",
+                                             "quit",
+                                             "boardsize",
+                                             "clear_board",
+                                             "komi",
+                                             "play",
+                                             "genmove",
+                                             "reg_genmove",
+                                             "kgs-genmove_cleanup",
+                                             "undo",
+                                             "showboard",
+                                             "final_score",
+                                             "final_status_list",
+                                             "time_settings",
+                                             "kgs-time_settings",
+                                             "time_left",
+                                             "fixed_handicap",
+                                             "place_free_handicap",
+                                             "set_free_handicap",
+                                             "loadsgf",
+                                             "printsgf",
+                                             "cputime",
+                                             "gogui-analyze_commands",
+                                             "arbor-ownership",
+                                             "arbor-visits",
+                                             "lz-analyze",
+                                             "lz-genmove_analyze",
+                                             "kata-analyze",
+                                             "kata-genmove_analyze"};
+  std::string listed = "= ";
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    listed += expected[i] + (i + 1 < expected.size() ? "\n" : "\n\n");
+  EXPECT_EQ(e.handle_line("list_commands"), listed);
+  for (const auto& c : expected) EXPECT_EQ(e.handle_line("known_command " + c), "= true\n\n") << c;
 }
 
 TEST(Gtp, BoardCommandsKeepTheGame) {

@@ -24,4 +24,8 @@ struct BenchResult {
 
 BenchResult run_search_bench();
 
+// What run_search_bench() gives in the Release build (-O3 -march=native).
+// Change it only in a commit that says why the search changed.
+inline constexpr std::uint64_t kBenchSignature = 534840;
+
 }  // namespace arbor::cli

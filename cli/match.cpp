@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "cli/command.h"
 #include "cli/match_stats.h"
@@ -47,7 +48,8 @@ struct MatchConfig {
   int byo_yomi_stones = 0;
   std::string sgf_dir;
   std::string db;
-  std::string sprt;  // "elo0,elo1": stop early once the test decides
+  std::string sprt;    // "elo0,elo1": stop early once the test decides
+  std::string scorer;  // Go: a GTP engine whose final_score decides counted games
 };
 
 struct GameResult {
@@ -57,6 +59,8 @@ struct GameResult {
   int moves = 0;
   double seconds[2] = {0, 0};  // per engine a, b
   std::string sgf;
+  bool counted = false;           // scored on the board, not by resignation or forfeit
+  bool scorer_disagreed = false;  // the scorer's winner is not Arbor's count's
 };
 
 // "{game}" in a command line becomes the game's number, so that
@@ -191,18 +195,62 @@ class Match {
     return false;
   }
 
-  static GameResult finish(const go::State& state, const std::string (&names)[2], GameResult out,
-                           bool a_black) {
-    if (out.result.empty()) {
-      const float score = state.score();
-      out.reason = state.passes() >= 2 ? "two passes, scored by area" : "move cap, scored by area";
-      if (score == 0) {
-        out.result = "0";
-      } else {
-        std::ostringstream os;
-        os << (score > 0 ? "B+" : "W+") << std::abs(score);
-        out.result = os.str();
+  static std::string score_text(float score) {
+    if (score == 0) return "0";
+    std::ostringstream os;
+    os << (score > 0 ? "B+" : "W+") << std::abs(score);
+    return os.str();
+  }
+
+  // The scorer's final_score of the game's moves, as Black's margin; empty
+  // when it failed or answered something that is not a score.
+  std::optional<float> independent_score(const go::State& state) const {
+    try {
+      gtp::GtpClient scorer(cfg_.scorer);
+      for (const std::string& cmd :
+           {"boardsize " + std::to_string(cfg_.size), std::string("clear_board"),
+            "komi " + std::to_string(cfg_.komi)})
+        if (!scorer.send(cmd, cfg_.move_timeout).ok) return std::nullopt;
+      for (const go::Move& m : state.moves()) {
+        const std::string vertex = lower(state.action_to_string(state.action_of(m.point)));
+        if (!scorer
+                 .send(std::string("play ") + (m.color == go::kBlack ? "b " : "w ") + vertex,
+                       cfg_.move_timeout)
+                 .ok)
+          return std::nullopt;
       }
+      const auto r = scorer.send("final_score", cfg_.move_timeout);
+      if (!r.ok) return std::nullopt;
+      const std::string t = lower(r.text);
+      if (t == "0") return 0.0f;
+      if (t.size() < 3 || (t[0] != 'b' && t[0] != 'w') || t[1] != '+') return std::nullopt;
+      const float margin = std::stof(t.substr(2));
+      return t[0] == 'b' ? margin : -margin;
+    } catch (const std::exception&) {  // EngineFailure, or a margin that is not a number
+      return std::nullopt;
+    }
+  }
+
+  GameResult finish(const go::State& state, const std::string (&names)[2], GameResult out,
+                    bool a_black) const {
+    if (out.result.empty()) {
+      float score = state.score();
+      out.counted = true;
+      out.reason = state.passes() >= 2 ? "two passes, scored by area" : "move cap, scored by area";
+      if (!cfg_.scorer.empty()) {
+        // The scorer decides; Arbor's own count is the cross-check.
+        if (const auto independent = independent_score(state)) {
+          out.scorer_disagreed =
+              (*independent > 0) != (score > 0) || (*independent == 0) != (score == 0);
+          out.reason += out.scorer_disagreed
+                            ? "; the scorer's count, against Arbor's " + score_text(score)
+                            : "; the scorer agrees with Arbor's count";
+          score = *independent;
+        } else {
+          out.reason += "; the scorer failed, Arbor's count";
+        }
+      }
+      out.result = score_text(score);
       const bool black_won = score > 0;
       out.winner = score == 0 ? -1 : (black_won == a_black ? 0 : 1);
     }
@@ -363,6 +411,8 @@ int run_match(MatchConfig cfg) {
     throw ConfigError("size: Go boards are at most " + std::to_string(go::kMaxSize));
   if (cfg.size < 5) throw ConfigError("size: boards start at 5x5");
   if (cfg.game == "gomoku") cfg.komi = 0;
+  if (cfg.game != "go" && !cfg.scorer.empty())
+    throw ConfigError("scorer: only Go games are counted by a scorer");
   if (cfg.a.empty() || cfg.b.empty())
     throw ConfigError("both --black and --white engine command lines are needed");
   std::unique_ptr<ResultStore> store;
@@ -379,6 +429,7 @@ int run_match(MatchConfig cfg) {
   double a_points = 0;
   int played = 0;
   int a_wins[2] = {0, 0}, b_wins[2] = {0, 0}, draws = 0;  // [as black, as white]
+  int counted = 0, disagreed = 0;                         // games scored on the board
   const int first = cfg.first_game - 1;
   for (int g = first; g < first + cfg.games; ++g) {
     const bool a_black = g % 2 == 0;
@@ -387,6 +438,8 @@ int run_match(MatchConfig cfg) {
     if (r.winner == 0) a_points += 1, ++a_wins[a_black ? 0 : 1];
     if (r.winner == 1) ++b_wins[a_black ? 1 : 0];
     if (r.winner < 0) a_points += 0.5, ++draws;
+    counted += r.counted;
+    disagreed += r.scorer_disagreed;
     std::printf("game %d/%d: a is %s; %s in %d moves (%s), %s wins; a %.1f of %d\n", g + 1,
                 first + cfg.games, a_black ? "Black" : "White", r.result.c_str(), r.moves,
                 r.reason.c_str(), who, a_points, g + 1 - first);
@@ -422,6 +475,9 @@ int run_match(MatchConfig cfg) {
   std::printf("%-8s %8d %10d %10d   %s\n", "b", b_wins[0] + b_wins[1], b_wins[0], b_wins[1],
               cfg.b.c_str());
   std::printf("draws %d\n", draws);
+  if (!cfg.scorer.empty())
+    std::printf("scorer: %d of %d counted games scored against Arbor's own count\n", disagreed,
+                counted);
   std::printf(
       "a's score %.1f of %d: win rate %.1f%% [%.1f%%, %.1f%%], Elo difference %s [%s, %s] (95%%)\n",
       a_points, played, 100 * p, 100 * lo, 100 * hi, elo_text(p).c_str(), elo_text(lo).c_str(),
@@ -471,6 +527,9 @@ Command add_match_command(CLI::App& parent) {
                1'000'000);
   options->add("sgf-dir", &cfg->sgf_dir, "Folder for one SGF per game");
   options->add("db", &cfg->db, "SQLite file for the results");
+  options->add("scorer", &cfg->scorer,
+               "Go: a GTP engine whose final_score decides each game that ends on the board "
+               "(e.g. \"gnugo --mode gtp --chinese-rules\"); Arbor's own count is the cross-check");
   options->add("sprt", &cfg->sprt, "ELO0,ELO1: stop when an SPRT (alpha = beta = 0.05) decides");
   return {app, [cfg, options] {
             options->resolve();

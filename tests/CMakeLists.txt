@@ -42,6 +42,10 @@ add_test(NAME Tools.TournamentResumesPairsPlayedAtOnce
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/tournament_resume.sh)
 set_tests_properties(Tools.TournamentResumesPairsPlayedAtOnce PROPERTIES
   ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
+add_test(NAME Tools.StrengthCheckOnATinyBudget
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/strength_tiny.sh)
+set_tests_properties(Tools.StrengthCheckOnATinyBudget PROPERTIES
+  ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
 # A tiny ladder: the script runs every rung and reads every score line.
 add_test(NAME Tools.StrategoLadderReadsEveryRung
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stratego_ladder 4 30 uniform)

@@ -255,6 +255,46 @@ TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
   EXPECT_EQ(rows.out, "1|1\n") << rows.err;
 }
 
+TEST(Cli, MatchGamesCountedOnTheBoardAreDecidedByTheScorerAndCrossChecked) {
+  const auto match = [](const std::string& scorer) {
+    // Seeded and never resigning: the same game, counted on the board, every time.
+    return run_process({kArbor, "match", "--black",
+                        kArbor + " gtp --engine uct --playouts 200 --resign-winrate 0", "--white",
+                        "/usr/games/gnugo --mode gtp --level 1 --seed 1", "--games", "1", "--size",
+                        "9", "--scorer", scorer});
+  };
+  // GNU Go counting by area (its Chinese rules) sees what Arbor's count sees.
+  auto r = match("/usr/games/gnugo --mode gtp --chinese-rules");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("two passes, scored by area; the scorer agrees with Arbor's count"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("scorer: 0 of 1 counted games scored against Arbor's own count"),
+            std::string::npos)
+      << r.out;
+  // A scorer that gives every game to Black (here a, who lost on the board)
+  // decides the game, and the disagreement is reported.
+  const std::string for_black =
+      "while read l; do case $l in final_score*) printf '= B+100\\n\\n';; *) printf '=\\n\\n';; "
+      "esac; done";
+  r = match(for_black);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("game 1/1: a is Black; B+100 in"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the scorer's count, against Arbor's W+"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a wins; a 1.0 of 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scorer: 1 of 1 counted games"), std::string::npos) << r.out;
+  // A scorer that dies leaves Arbor's count standing.
+  r = match("exit 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the scorer failed, Arbor's count"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("b wins"), std::string::npos) << r.out;
+  // Gomoku has no count to check.
+  r = run_process(
+      {kArbor, "match", "--game", "gomoku", "--black", "x", "--white", "y", "--scorer", "gnugo"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("scorer: only Go games"), std::string::npos) << r.err;
+}
+
 TEST(Cli, MatchWithAResultsFileItCannotUseIsAClearErrorAndTouchesNothing) {
   testing::TempDir dir;
   const std::string text = "these are someone's notes, not a database\n";

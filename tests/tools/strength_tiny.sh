@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# tools/strength on a tiny budget: two games against GNU Go, colours
+# alternating, decided by the scorer, the table read back against the
+# stored games, and a second run that plays nothing again.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/../.." && pwd)
+arbor=${ARBOR:?ARBOR names the arbor binary}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+run() { python3 "$here/tools/strength" --arbor "$arbor" --out "$out" --games 2 --playouts 30 \
+  --level 1 --engine-args "--resign-winrate 0"; }
+run > "$out/first.txt"
+db=$out/30playouts/results.sqlite
+q() { sqlite3 "$db" "$1"; }
+[[ $(q "SELECT count(*) FROM match_games") == 2 ]] || fail "not 2 games"
+[[ $(q "SELECT count(DISTINCT black) FROM match_games") == 2 ]] || fail "colours did not alternate"
+# Games that ended on the board were decided by the scorer, not by Arbor alone.
+[[ $(q "SELECT count(*) FROM match_games WHERE reason LIKE '%scored by area%' AND reason NOT LIKE '%scorer%'") == 0 ]] ||
+  fail "a counted game bypassed the scorer"
+wins=$(q "SELECT count(*) FROM match_games WHERE winner = 'a'")
+grep -Eq "^30 playouts +gnugo1 +$wins of 2 " "$out/first.txt" || { cat "$out/first.txt"; fail "table is not the stored $wins of 2"; }
+counted=$(q "SELECT count(*) FROM match_games WHERE reason LIKE '%scored by area%'")
+grep -Eq " [0-9]+/$counted +[0-9.]+\$" "$out/first.txt" || fail "scorer column is not over the $counted counted games"
+run > "$out/second.txt"
+grep -q "arbor against gnugo1: 2 games stored" "$out/second.txt" || fail "the second run played again"
+[[ $(q "SELECT count(*) FROM match_games") == 2 ]] || fail "the second run added games"
+echo "strength tiny: passed"

@@ -104,7 +104,10 @@ void add_train(Options& o, ZeroConfig& c) {
         0.0, 100.0);
 }
 void add_gate(Options& o, ZeroConfig& c) {
-  o.add("gate-games", &c.gate_games, "Gating games (colours alternate)", 2, 100000);
+  o.add("gate-games", &c.gate_games,
+        "Gating games (colours alternate); 0: every new generation is promoted unplayed, as in "
+        "AlphaZero (measure it against fixed references instead)",
+        0, 100000);
   o.add("gate-visits", &c.gate_visits, "Visits per move in gating", 1, 1'000'000);
   o.add("threshold", &c.threshold, "Score the candidate needs to be promoted", 0.0, 1.0);
 }
@@ -270,6 +273,16 @@ int gate_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   auto qb = std::make_shared<BatchQueue<nn::InferenceNet>>(
       inf_b, BatchingConfig{1, std::chrono::microseconds(0), false});
   selfplay::GateResult g{cand.row.id, best.row.id, 0, 0, 0, false};
+  if (c.gate_games == 0) {
+    // A 20-game gate at 50% is +-22 points of noise: it promoted or kept
+    // generations by chance, so a run may accept each one and be measured
+    // against fixed references instead.
+    g.promoted = true;
+    store.add_gate_result(g);
+    std::printf("gate: generation %d promoted over %d without games (--gate-games 0)\n",
+                cand.row.generation, best.row.generation);
+    return 0;
+  }
   for (int k = 0; k < c.gate_games; ++k) {
     const float r = selfplay::arena_game(
         start, NetEval<S>(qc, true), NetEval<S>(qb, true), c.gate_visits, 2, k % 2 == 0,

@@ -174,6 +174,30 @@ TEST(Loop, DamagedModelIsReportedAndTheRunGoesOnFromTheLastGoodOne) {
   EXPECT_EQ(models[2].generation, 2);
 }
 
+// --gate-games 0: each new generation is promoted without a game played,
+// and the gate row says so (no wins, losses or draws).
+TEST(Loop, GateGamesZeroPromotesEveryGenerationUnplayed) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  const auto r = testing::run_process({ARBOR_BINARY, "loop", "--db", db, "--iterations", "2",
+                                       "--games", "6", "--steps", "3", "--gate-games", "0",
+                                       "--threads", "1", "--report-games", "0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("gate: generation 2 promoted over 1 without games"), std::string::npos)
+      << r.out;
+  auto store = open_store(db, false);
+  const auto gates = store->gate_results();
+  ASSERT_EQ(gates.size(), 2u);
+  for (const GateResult& g : gates) {
+    EXPECT_TRUE(g.promoted);
+    EXPECT_EQ(g.wins + g.losses + g.draws, 0);
+  }
+  ASSERT_TRUE(store->best_model().has_value());
+  EXPECT_EQ(store->best_model()->generation, 2);
+  // The second cycle's games were played by generation 1.
+  EXPECT_NE(r.out.find("selfplay: generation 1, 6 games"), std::string::npos) << r.out;
+}
+
 // One cycle of a small tic-tac-toe loop in `db`: the path of generation 1,
 // or "" if the loop failed.
 std::string one_trained_generation(const std::string& db) {

@@ -93,6 +93,15 @@ class SearchGoPlayer final : public gtp::GoPlayer {
     const ChildInfo& best = s.children.front();
     *resign = cfg_.resign_winrate > 0 && best.visits >= 100 &&
               0.5f * (best.q + 1.0f) < cfg_.resign_winrate && best.proven <= 0;
+    // One line a move for the front end's log: what this move's search did.
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr,
+                 "arbor gtp: %d visits in %.2f s (%.0f visits/s); %s with %d visits, win rate "
+                 "%.1f%%; %u nodes\n",
+                 done, seconds, done / std::max(seconds, 1e-9),
+                 state.action_to_string(best.action).c_str(), best.visits, 50.0 * (best.q + 1.0),
+                 s.nodes);
     return state.point_of(best.action);
   }
 

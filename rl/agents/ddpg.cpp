@@ -80,7 +80,7 @@ void Ddpg::train_until(long until) {
       ret += r.reward;
       to_input(r.observation, x2);
       replay_.add(x, a, r.reward, x2, r.terminated);
-      if (steps >= config_.learning_starts && steps % config_.train_freq == 0)
+      if (steps > config_.learning_starts && steps % config_.train_freq == 0)
         for (int g = 0; g < config_.gradient_steps; ++g) gradient_step();
       if (config_.eval_every > 0 && steps % config_.eval_every == 0) {
         const auto ev = evaluate<ContinuousControlEnv>(

@@ -19,7 +19,9 @@ struct DdpgConfig {
   double actor_learning_rate = 1e-3, critic_learning_rate = 1e-3;
   int batch = 256;
   long buffer = 200000;
-  long learning_starts = 10000;  // uniform random actions until then
+  // Uniform random actions for the first learning_starts steps; gradient
+  // steps once more than learning_starts transitions are stored (as DqnConfig).
+  long learning_starts = 10000;
   double gamma = 0.98;
   double tau = 0.005;
   double noise = 0.1;  // standard deviation, in the [-1, 1] action scale

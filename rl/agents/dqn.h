@@ -23,6 +23,8 @@ struct DqnConfig {
   double learning_rate = 2.3e-3;
   int batch = 64;
   long buffer = 100000;
+  // Gradient steps once more than learning_starts transitions are stored
+  // (Stable-Baselines3's `num_timesteps > learning_starts`; DdpgConfig alike).
   long learning_starts = 1000;
   double gamma = 0.99;
   long target_update_interval = 10;  // environment steps

@@ -155,10 +155,10 @@ float value_of(const PolicyValueNets& nets, const std::vector<double>& obs) {
 
 // Evaluations at every multiple of eval_every that `steps` has passed.
 template <class E = DiscreteControlEnv>
-class Evaluator {
+class EvaluationSchedule {
  public:
   using Policy = std::function<typename E::Action(const std::vector<double>&)>;
-  Evaluator(const PolicyGradientConfig& c, const EnvMaker<E>& make_env, std::uint64_t seed)
+  EvaluationSchedule(const PolicyGradientConfig& c, const EnvMaker<E>& make_env, std::uint64_t seed)
       : every_(c.eval_every), episodes_(c.eval_episodes), seed_(seed + kEvalSeedOffset) {
     if (every_ > 0) env_ = make_env();
   }
@@ -342,7 +342,7 @@ PolicyGradientResult reinforce(const PolicyGradientConfig& c,
   const auto start = std::chrono::steady_clock::now();
   auto env = make_env();
   PolicyGradientResult out{{}, make_nets(c, *env, seed)};
-  Evaluator<> evaluator(c, make_env, seed);
+  EvaluationSchedule<> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
   b.obs_size = static_cast<int>(env->observation_space().size());
@@ -404,7 +404,7 @@ PolicyGradientResult actor_critic(const PolicyGradientConfig& c,
   const auto start = std::chrono::steady_clock::now();
   auto env = make_env();
   PolicyGradientResult out{{}, make_nets(c, *env, seed)};
-  Evaluator<> evaluator(c, make_env, seed);
+  EvaluationSchedule<> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
   b.obs_size = static_cast<int>(env->observation_space().size());
@@ -447,7 +447,7 @@ PolicyGradientResult a2c(const PolicyGradientConfig& c,
   const auto start = std::chrono::steady_clock::now();
   Rollouts<> rollouts(make_env, c.envs, seed);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
-  Evaluator<> evaluator(c, make_env, seed);
+  EvaluationSchedule<> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
   long steps = 0;
@@ -468,7 +468,7 @@ PolicyGradientResult ppo(const PolicyGradientConfig& c,
   const auto start = std::chrono::steady_clock::now();
   Rollouts<> rollouts(make_env, c.envs, seed);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
-  Evaluator<> evaluator(c, make_env, seed);
+  EvaluationSchedule<> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
   long steps = 0;
@@ -616,7 +616,7 @@ GaussianPolicyResult ppo_gaussian(const PolicyGradientConfig& c,
   log_std[0].value.assign(static_cast<std::size_t>(m), 0.0f);
   log_std[0].grad.assign(static_cast<std::size_t>(m), 0.0f);
   nn::Optimizer log_std_opt(adam(c.learning_rate, c.max_grad_norm), log_std);
-  Evaluator<ContinuousControlEnv> evaluator(c, make_env, seed);
+  EvaluationSchedule<ContinuousControlEnv> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
   long steps = 0;
@@ -648,7 +648,7 @@ PolicyGradientResult trpo(const PolicyGradientConfig& c,
   Rollouts<> rollouts(make_env, c.envs, seed);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
   nn::Mlp<float>& actor = out.nets.actor;
-  Evaluator<> evaluator(c, make_env, seed);
+  EvaluationSchedule<> evaluator(c, make_env, seed);
   Rng rng(seed);
   Batch b;
   long steps = 0;
@@ -760,7 +760,7 @@ PolicyGradientResult a3c(const PolicyGradientConfig& c,
   const auto start = std::chrono::steady_clock::now();
   const int workers = std::max(1, c.threads);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
-  Evaluator<> evaluator(c, make_env, seed);
+  EvaluationSchedule<> evaluator(c, make_env, seed);
   PolicyGradientConfig one = c;
   one.envs = 1;
   const long per_round = static_cast<long>(workers) * c.n_steps;

@@ -242,10 +242,12 @@ std::string default_go_net() {
   return std::filesystem::is_regular_file(path) ? path.string() : std::string();
 }
 
-// Without --engine: the default player when the shipped net is there (with
-// kDefaultZeroVisits a move unless --playouts is given), plain UCT when not.
+// Without --engine: Arbor-Zero with --model, or else with the shipped net
+// when it is there (with kDefaultZeroVisits a move unless --playouts is
+// given), on the net's board size; plain UCT on other sizes, or everywhere
+// when there is no net.
 std::unique_ptr<gtp::GoPlayer> make_default_go_player(GtpCommandConfig cfg, bool playouts_given) {
-  const std::string net = default_go_net();
+  const std::string net = cfg.engine.model.empty() ? default_go_net() : cfg.engine.model;
   if (net.empty()) return make_go_player(cfg);
   GtpCommandConfig zero = cfg;
   zero.engine.engine = "zero";
@@ -263,8 +265,8 @@ Command add_gtp_command(CLI::App& parent) {
   CLI::App* app = add_subcommand(
       parent, "gtp",
       "Speak GTP v2 on stdin/stdout (for GUIs, match tools, servers). Without --engine: "
-      "Arbor-Zero with the shipped net models/go9-zero.arbnn on 9x9 (800 visits a move unless "
-      "--playouts) and UCT on other sizes (UCT everywhere if the file is missing)");
+      "Arbor-Zero with --model or else the shipped net models/go9-zero.arbnn on 9x9 (800 visits "
+      "a move unless --playouts) and UCT on other sizes (UCT everywhere if there is no net)");
   auto cfg = std::make_shared<GtpCommandConfig>();
   auto options = std::make_shared<Options>(*app);
   add_engine_options(*options, cfg->engine, "");

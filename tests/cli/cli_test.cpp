@@ -199,9 +199,9 @@ TEST(Cli, GtpPlaysAndAnalysesWithTheRealEngine) {
 }
 
 // Without --engine, `arbor gtp` plays the shipped 9x9 net (the file
-// go9-zero.arbnn of $ARBOR_MODELS_DIR) on 9x9 and UCT on other sizes; with no
-// such file, UCT everywhere. Each move is checked against the engine named
-// outright with the same settings (one thread, a fixed seed: the same move).
+// go9-zero.arbnn of $ARBOR_MODELS_DIR), or the one --model names, on 9x9 and
+// UCT on other sizes; with no such file, UCT everywhere. Each move is checked against the engine
+// named outright with the same settings (one thread, a fixed seed: the same move).
 TEST(Cli, GtpPlaysTheShippedNetOn9x9ByDefault) {
   testing::TempDir dir;
   const std::string net = dir.file("go9-zero.arbnn");
@@ -234,6 +234,14 @@ TEST(Cli, GtpPlaysTheShippedNetOn9x9ByDefault) {
   const auto without_net = first_move(dir.file("none"), 9, {});
   EXPECT_EQ(without_net.second.find("Arbor-Zero"), std::string::npos) << without_net.second;
   EXPECT_EQ(without_net.first, uct9);
+
+  // --model without --engine: that net, not the shipped one.
+  const std::string other = dir.file("other.arbnn");
+  std::filesystem::copy_file(std::string(ARBOR_MODELS_DIR) + "/go9-alphago-rl-policy.arbnn", other);
+  const auto chosen = first_move(dir.path(), 9, {"--model", other});
+  EXPECT_NE(chosen.second.find("Arbor-Zero with " + other + " on 9x9"), std::string::npos)
+      << chosen.second;
+  EXPECT_EQ(chosen.first, first_move(dir.path(), 9, {"--engine", "zero", "--model", other}).first);
 }
 
 TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {

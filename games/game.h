@@ -1,5 +1,5 @@
-// The Game concept: one shape for every game Arbor plays (README.md, "The
-// Game concept").
+// The Game concept: one shape for every game Arbor plays
+// (docs/ARCHITECTURE.md, "games/").
 //
 // A State is a copyable value. Players are 0 and 1; `returns()` of a terminal
 // state gives one value per player from that player's own view (+1 win,

@@ -904,7 +904,7 @@ Command make(CLI::App& parent, const char* name, const char* help, Step step) {
   }
   return {app, [=] {
             o->resolve();
-            if (o->print_config_requested()) return std::fputs(o->to_toml().c_str(), stdout), 0;
+            if (o->print_config_if_requested()) return 0;
             return run_reporting_errors(name_of(*app), [&] {
               try {
                 auto store = open_run(cfg->db, go_of(*cfg));

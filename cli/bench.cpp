@@ -298,32 +298,27 @@ Command add_bench_command(CLI::App& parent) {
   return {app, [=] {
             if (was_given(*gomokub)) {
               goptions->resolve();
-              if (goptions->print_config_requested())
-                return std::fputs(goptions->to_toml().c_str(), stdout), 0;
+              if (goptions->print_config_if_requested()) return 0;
               return run_gomoku_bench(*gcfg);
             }
             if (was_given(*nnb)) {
               noptions->resolve();
-              if (noptions->print_config_requested())
-                return std::fputs(noptions->to_toml().c_str(), stdout), 0;
+              if (noptions->print_config_if_requested()) return 0;
               return run_nn_bench(*ncfg);
             }
             if (was_given(*timing)) {
               moptions->resolve();
-              if (moptions->print_config_requested())
-                return std::fputs(moptions->to_toml().c_str(), stdout), 0;
+              if (moptions->print_config_if_requested()) return 0;
               return run_time_bench(*mcfg);
             }
             if (was_given(*threads)) {
               toptions->resolve();
-              if (toptions->print_config_requested())
-                return std::fputs(toptions->to_toml().c_str(), stdout), 0;
+              if (toptions->print_config_if_requested()) return 0;
               return run_thread_bench(*tcfg);
             }
             if (was_given(*playouts)) {
               options->resolve();
-              if (options->print_config_requested())
-                return std::fputs(options->to_toml().c_str(), stdout), 0;
+              if (options->print_config_if_requested()) return 0;
               return run_playout_bench(*cfg);
             }
             return run_signature_bench();

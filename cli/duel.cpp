@@ -89,10 +89,7 @@ Command add_duel_command(CLI::App& parent) {
             options->resolve();
             check_engine_settings(*options, cfg->a, "a-");
             check_engine_settings(*options, cfg->b, "b-");
-            if (options->print_config_requested()) {
-              std::fputs(options->to_toml().c_str(), stdout);
-              return 0;
-            }
+            if (options->print_config_if_requested()) return 0;
             return with_game(cfg->game, [&](const auto& start) { return duel(start, *cfg); });
           }};
 }

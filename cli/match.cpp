@@ -533,10 +533,7 @@ Command add_match_command(CLI::App& parent) {
   options->add("sprt", &cfg->sprt, "ELO0,ELO1: stop when an SPRT (alpha = beta = 0.05) decides");
   return {app, [cfg, options] {
             options->resolve();
-            if (options->print_config_requested()) {
-              std::fputs(options->to_toml().c_str(), stdout);
-              return 0;
-            }
+            if (options->print_config_if_requested()) return 0;
             return run_match(*cfg);
           }};
 }

@@ -144,14 +144,12 @@ Command add_nn_command(CLI::App& parent) {
             try {
               if (was_given(*init)) {
                 iopt->resolve();
-                if (iopt->print_config_requested())
-                  return std::fputs(iopt->to_toml().c_str(), stdout), 0;
+                if (iopt->print_config_if_requested()) return 0;
                 return run_init(*icfg);
               }
               if (was_given(*info)) return run_info(*info_path);
               eopt->resolve();
-              if (eopt->print_config_requested())
-                return std::fputs(eopt->to_toml().c_str(), stdout), 0;
+              if (eopt->print_config_if_requested()) return 0;
               return run_eval(*ecfg);
             } catch (const nn::NnError& e) {
               std::fprintf(stderr, "arbor nn: error: %s\n", e.what());

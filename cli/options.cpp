@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <sstream>
 
@@ -152,6 +153,13 @@ bool Options::given(const std::string& key) const {
 void Options::resolve() {
   if (!config_path_.empty()) load_file(config_path_);
   for (const Entry& e : entries_) check(e);
+}
+
+bool Options::print_config_if_requested() const {
+  if (!print_config_) return false;
+  std::fputs(to_toml().c_str(), stdout);
+  std::fflush(stdout);
+  return true;
 }
 
 std::string Options::to_toml() const {

@@ -46,6 +46,9 @@ class Options {
   void resolve();
 
   bool print_config_requested() const { return print_config_; }
+  // With --print-config: prints the resolved configuration as TOML on
+  // stdout and returns true (the command then stops).
+  bool print_config_if_requested() const;
   // Whether the flag or the config file set `key` (after resolve()).
   bool given(const std::string& key) const;
   std::string to_toml() const;

@@ -92,10 +92,7 @@ Command add_play_command(CLI::App& parent) {
   return {app, [cfg, options] {
             options->resolve();
             check_engine_settings(*options, cfg->engine, "");
-            if (options->print_config_requested()) {
-              std::cout << options->to_toml();
-              return 0;
-            }
+            if (options->print_config_if_requested()) return 0;
             return with_game(cfg->game, [&](const auto& start) {
               return play_loop(start, *cfg, std::cin, std::cout);
             });

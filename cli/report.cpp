@@ -240,8 +240,7 @@ Command add_report_command(CLI::App& parent) {
   opts->add("seed", &cfg->seed, "Seed of the games", 0, std::numeric_limits<std::int64_t>::max());
   return {app, [=] {
             opts->resolve();
-            if (opts->print_config_requested())
-              return std::fputs(opts->to_toml().c_str(), stdout), 0;
+            if (opts->print_config_if_requested()) return 0;
             try {
               std::printf("report: %s\n", write_report(*cfg).c_str());
               return 0;

@@ -109,8 +109,7 @@ Command add_rl_command(CLI::App& parent) {
               return 0;
             }
             options->resolve();
-            if (options->print_config_requested())
-              return std::fputs(options->to_toml().c_str(), stdout), 0;
+            if (options->print_config_if_requested()) return 0;
             return run_rl(*cfg);
           }};
 }

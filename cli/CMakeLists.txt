@@ -1,11 +1,11 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/arbor_version.h @ONLY)
 
 # Everything but main(), so tests can call the subcommands' workloads.
-add_library(arbor_cli_lib STATIC options.cpp engine_options.cpp play.cpp duel.cpp game_players.cpp gtp_command.cpp gomocup_command.cpp match.cpp stratego_match.cpp
+add_library(arbor_cli_lib STATIC options.cpp search_options.cpp shipped_models.cpp engine_options.cpp play.cpp duel.cpp game_players.cpp gtp_command.cpp gomocup_command.cpp match.cpp stratego_match.cpp
   bench.cpp bench_search.cpp bench_nn.cpp nn_command.cpp zero.cpp report.cpp rl_command.cpp
   alphago.cpp)
 target_include_directories(arbor_cli_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-# Where `arbor gtp` finds the shipped nets when ARBOR_MODELS_DIR is not set.
+# Where engines find the shipped nets when ARBOR_MODELS_DIR is not set.
 target_compile_definitions(arbor_cli_lib PRIVATE ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(arbor_cli_lib PUBLIC arbor_engine arbor_nn arbor_selfplay arbor_gtp arbor_rl arbor_games SQLite::SQLite3 CLI11::CLI11
   tomlplusplus::tomlplusplus)

@@ -1,7 +1,5 @@
 #include "cli/engine_options.h"
 
-#include <limits>
-
 namespace arbor::cli {
 
 void add_engine_options(Options& options, EngineSettings& e, const std::string& prefix) {
@@ -19,16 +17,7 @@ void add_engine_options(Options& options, EngineSettings& e, const std::string& 
               "alphago: leaf value = (1 - lambda) * value net + lambda * rollout", 0.0, 1.0);
   options.add(prefix + "playouts", &e.playouts, "Playouts per move (0: no limit)", 0, 100'000'000);
   options.add(prefix + "seconds", &e.seconds, "Seconds per move (0: no limit)", 0.0, 86400.0);
-  options.add(prefix + "threads", &e.threads, "Search threads", 1, 256);
-  options.add(prefix + "c-uct", &e.c_uct,
-              "UCB1 exploration constant (Stratego's pimc and ismcts: their own when not given)",
-              0.0, 100.0);
-  options.add(prefix + "expand-visits", &e.expand_visits, "Visits before a leaf is expanded", 0,
-              1 << 20);
-  options.add(prefix + "max-memory-mb", &e.max_memory_mb, "Cap on the search tree, MiB", 1,
-              1 << 20);
-  options.add(prefix + "seed", &e.seed, "Seed of the engine's random choices", 0,
-              std::numeric_limits<std::int64_t>::max());
+  add_search_options(options, e, prefix);
 }
 
 void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix) {

@@ -1,7 +1,8 @@
 #include "cli/game_players.h"
 
+#include "cli/search_engines.h"
+#include "cli/shipped_models.h"
 #include "cli/stratego_players.h"
-#include "cli/zero_player.h"
 
 namespace arbor::cli {
 
@@ -22,18 +23,18 @@ std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& ex
     }
     return std::make_unique<StrategoPlayer>(s);
   } else {
-    if (e.engine == "zero") return std::make_unique<ZeroPlayer<S>>(e, example);
-    if (e.engine == "alphago") {
-      // The AlphaGo pipeline (its rollout features, its nets) is Go's.
-      if constexpr (std::is_same_v<S, go::State>) {
-        return std::make_unique<AlphaGoPlayer<S>>(e, example);
-      } else {
-        throw ConfigError("engine alphago plays Go only");
+    if (e.engine == "random")
+      return std::make_unique<RandomPlayer<S>>(static_cast<std::uint64_t>(e.seed));
+    if (e.engine != "uct" && !searches_with_nets(e))
+      throw ConfigError("engine '" + e.engine + "' plays Stratego only");
+    if constexpr (std::is_same_v<S, go::State>) {
+      if (example.size() == 9) {
+        EngineSettings shipped = e;
+        use_shipped_go9_nets(shipped);
+        return make_search_bot(shipped, example);
       }
     }
-    if (e.engine != "uct" && e.engine != "random")
-      throw ConfigError("engine '" + e.engine + "' plays Stratego only");
-    return make_player<S>(e);
+    return make_search_bot(e, example);
   }
 }
 

@@ -5,14 +5,14 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <optional>
+#include <vector>
 
 #include "arbor_version.h"
 #include "cli/command.h"
 #include "cli/engine_options.h"
 #include "cli/players.h"
-#include "cli/zero_player.h"
-#include "engine/mcts.h"
+#include "cli/search_engines.h"
+#include "engine/search_player.h"
 #include "gtp/gomocup.h"
 
 namespace arbor::cli {
@@ -35,21 +35,30 @@ std::size_t tree_memory_cap(const EngineSettings& e, const gomocup::MoveBudget& 
   return cap;
 }
 
-class UctBrainEngine {
+// The brain's search (UCT, or Arbor-Zero, which plays the board its net
+// was trained on only: another START gets ERROR from the net's check, and
+// the brain goes on), the tree kept between moves. A new board's rules or
+// memory limit build the search anew.
+class BrainEngine {
  public:
-  explicit UctBrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
+  explicit BrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
 
   Action choose(const gomoku::State& state, const gomocup::MoveBudget& budget) {
     if (cfg_.engine.engine == "random") return random_.choose(state);
     const std::size_t cap = tree_memory_cap(cfg_.engine, budget);
-    if (!mcts_ || cap != cap_ || !(mcts_->root_state().rules() == state.rules())) {
-      SearchConfig sc = search_config_of(cfg_.engine);
-      sc.max_memory = cap;
-      mcts_ = std::make_unique<Mcts<gomoku::State, RolloutEvaluator>>(sc, RolloutEvaluator{});
-      mcts_->set_root(state);
+    if (!player_ || cap != cap_ || !(rules_ == state.rules())) {
+      player_.reset();
+      EngineSettings e = cfg_.engine;
+      e.max_memory_mb = static_cast<std::int64_t>(cap >> 20);
+      player_ = make_search_engine(
+          e, state,
+          [&]<class E>(SearchConfig config, E evaluator, std::shared_ptr<const void> nets) {
+            config.max_memory = cap;
+            return std::unique_ptr<Search>(
+                std::make_unique<SearchOf<E>>(config, std::move(evaluator), std::move(nets)));
+          });
       cap_ = cap;
-    } else {
-      sync(state);
+      rules_ = state.rules();
     }
     // A playout or time limit of our own applies too, but never beyond the
     // manager's clock.
@@ -57,83 +66,61 @@ class UctBrainEngine {
     limits.playouts = cfg_.engine.playouts;
     limits.seconds =
         cfg_.engine.seconds > 0 ? std::min(cfg_.engine.seconds, budget.seconds) : budget.seconds;
-    const SearchSummary s = mcts_->search(limits);
-    const Action a = s.best_action();
-    mcts_->advance(a);
-    return a;
+    return player_->choose(state, limits);
   }
 
  private:
-  // Moves the tree's root to `state` along the moves played since, or
-  // starts afresh when the game is not a continuation (BOARD, TAKEBACK).
-  void sync(const gomoku::State& state) {
-    const auto& have = mcts_->root_state().history();
-    const auto& want = state.history();
-    bool prefix = have.size() <= want.size();
-    for (std::size_t i = 0; prefix && i < have.size(); ++i) prefix = have[i] == want[i];
-    if (!prefix) {
-      mcts_->set_root(state);
-      return;
+  struct Search {
+    virtual ~Search() = default;
+    virtual Action choose(const gomoku::State& state, const SearchLimits& limits) = 0;
+  };
+  template <class E>
+  struct SearchOf final : Search {
+    SearchOf(const SearchConfig& config, E evaluator, std::shared_ptr<const void> nets)
+        : player(config, std::move(evaluator), std::move(nets)) {}
+    Action choose(const gomoku::State& state, const SearchLimits& limits) override {
+      follow(state);
+      const Action a = player.search(limits).best_action();
+      player.observe(state, a);
+      return a;
     }
-    for (std::size_t i = have.size(); i < want.size(); ++i) mcts_->advance(want[i]);
-  }
+    // The tree walks the moves played since its root, or starts afresh
+    // when the game is not a continuation (BOARD, TAKEBACK).
+    void follow(const gomoku::State& state) {
+      if (!started) {
+        player.restart(state);
+        started = true;
+        return;
+      }
+      const auto& have = player.root_state().history();
+      const auto& want = state.history();
+      bool prefix = have.size() <= want.size();
+      for (std::size_t i = 0; prefix && i < have.size(); ++i) prefix = have[i] == want[i];
+      if (!prefix) {
+        player.restart(state);
+        return;
+      }
+      const std::vector<Action> played(want.begin() + static_cast<std::ptrdiff_t>(have.size()),
+                                       want.end());
+      player.follow(state, played);
+    }
+    SearchPlayer<gomoku::State, E> player;
+    bool started = false;
+  };
 
   GomocupConfig cfg_;
   RandomPlayer<gomoku::State> random_{static_cast<std::uint64_t>(cfg_.engine.seed)};
-  std::unique_ptr<Mcts<gomoku::State, RolloutEvaluator>> mcts_;
+  std::unique_ptr<Search> player_;
   std::size_t cap_ = 0;
-};
-
-// Arbor-Zero as the brain: PUCT with a trained gomoku net, which plays
-// the board it was trained on only (another START gets ERROR from the
-// net's check, and the brain goes on).
-class ZeroBrainEngine {
- public:
-  explicit ZeroBrainEngine(const GomocupConfig& cfg) : cfg_(cfg) {}
-
-  Action choose(const gomoku::State& state, const gomocup::MoveBudget& budget) {
-    const auto cap_mb = static_cast<std::int64_t>(tree_memory_cap(cfg_.engine, budget) >> 20);
-    if (!player_ || !(rules_ == state.rules()) || cap_mb != cap_mb_) {
-      player_.reset();
-      EngineSettings e = cfg_.engine;
-      e.max_memory_mb = cap_mb;
-      player_ = std::make_unique<ZeroPlayer<gomoku::State>>(e, state);
-      rules_ = state.rules();
-      cap_mb_ = cap_mb;
-      last_.reset();
-    }
-    // The opponent's reply since our last move keeps the tree.
-    if (last_ && state.history().size() == last_->history().size() + 1) {
-      const Action reply = state.history().back();
-      if (last_->is_legal(reply)) player_->observe(*last_, reply);
-    }
-    const double seconds =
-        cfg_.engine.seconds > 0 ? std::min(cfg_.engine.seconds, budget.seconds) : budget.seconds;
-    const Action a = player_->choose(state, seconds);
-    player_->observe(state, a);
-    last_ = state;
-    last_->apply(a);
-    return a;
-  }
-
- private:
-  GomocupConfig cfg_;
-  std::unique_ptr<ZeroPlayer<gomoku::State>> player_;
   gomoku::Rules rules_;
-  std::int64_t cap_mb_ = 0;
-  std::optional<gomoku::State> last_;
 };
 
 }  // namespace
 
 int run_gomocup(const GomocupConfig& cfg, std::istream& in, std::ostream& out) {
-  const auto chooser = [](auto engine) -> gomocup::ChooseMove {
-    return [engine](const gomoku::State& s, const gomocup::MoveBudget& b) {
-      return engine->choose(s, b);
-    };
-  };
-  gomocup::Brain brain(cfg.engine.engine == "zero" ? chooser(std::make_shared<ZeroBrainEngine>(cfg))
-                                                   : chooser(std::make_shared<UctBrainEngine>(cfg)),
+  auto engine = std::make_shared<BrainEngine>(cfg);
+  gomocup::Brain brain([engine](const gomoku::State& s,
+                                const gomocup::MoveBudget& b) { return engine->choose(s, b); },
                        gomocup::About{"Arbor", ARBOR_VERSION, "the Arbor developers", ""});
   std::string line;
   while (!brain.ended() && std::getline(in, line)) {
@@ -151,10 +138,7 @@ Command add_gomocup_command(CLI::App& parent) {
   add_engine_options(*options, cfg->engine, "");
   return {app, [cfg, options] {
             options->resolve();
-            if (options->print_config_requested()) {
-              std::cout << options->to_toml();
-              return 0;
-            }
+            if (options->print_config_if_requested()) return 0;
             const std::string& e = cfg->engine.engine;
             if (e != "uct" && e != "random" && e != "zero")
               throw ConfigError("engine: the gomoku brain plays uct, random or zero, not " + e);

@@ -2,8 +2,6 @@
 // net) or AlphaGo-style search (two nets and a rollout policy) choosing the
 // moves.
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -11,8 +9,9 @@
 #include "cli/command.h"
 #include "cli/engine_options.h"
 #include "cli/players.h"
-#include "cli/zero_player.h"
-#include "engine/mcts.h"
+#include "cli/search_engines.h"
+#include "cli/shipped_models.h"
+#include "engine/search_player.h"
 #include "gtp/gtp_engine.h"
 
 namespace arbor::cli {
@@ -32,18 +31,14 @@ struct GtpCommandConfig {
   }
 };
 
-// A search at the GTP board with any evaluator. `nets` (may be null) holds
-// what the evaluator points into and outlives the search; `net_size` is
-// the one board size the nets play (0: any).
+// A search at the GTP board with any evaluator; `net_size` is the one board
+// size its nets play (0: any).
 template <class E>
 class SearchGoPlayer final : public gtp::GoPlayer {
  public:
   SearchGoPlayer(const GtpCommandConfig& cfg, const SearchConfig& search, E evaluator,
-                 std::shared_ptr<const void> nets = nullptr, int net_size = 0)
-      : cfg_(cfg),
-        nets_(std::move(nets)),
-        net_size_(net_size),
-        mcts_(search, std::move(evaluator)) {}
+                 std::shared_ptr<const void> nets, int net_size)
+      : cfg_(cfg), net_size_(net_size), search_(search, std::move(evaluator), std::move(nets)) {}
 
   bool plays_size(int size) const override { return net_size_ == 0 || size == net_size_; }
 
@@ -54,55 +49,25 @@ class SearchGoPlayer final : public gtp::GoPlayer {
     state.set_to_move(color);
     state.resume();  // asked to move after two passes: the game goes on
     sync(state);
-    SearchLimits slice;
-    slice.stop_when_proven = !limits.until_stopped;
-    double budget = cfg_.engine.seconds;
+    SearchLimits move;
+    move.stop_when_proven = !limits.until_stopped;
+    move.playouts = cfg_.engine.playouts;
+    move.seconds = cfg_.engine.seconds;
     if (!limits.time.unlimited)
-      budget = move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size());
-    const auto start = std::chrono::steady_clock::now();
-    int done = 0;
-    while (true) {
-      // Analysis runs in slices of a tenth of a second so the caller can
-      // report and stop; a plain genmove searches in one go.
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (analysis == nullptr) {
-        slice.seconds = budget;
-        slice.playouts = cfg_.engine.playouts;
-      } else {
-        slice.seconds = limits.until_stopped
-                            ? 0.1
-                            : std::max(0.0, std::min(0.1, budget > 0 ? budget - elapsed : 0.1));
-        slice.playouts = 0;
-      }
-      const SearchSummary s = mcts_.search(slice);
-      done += s.playouts;
-      if (analysis != nullptr && !(*analysis)(infos(state, s))) break;
-      if (analysis == nullptr || limits.until_stopped) {
-        if (analysis == nullptr) break;
-        continue;
-      }
-      const double now =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if ((budget > 0 && now >= budget) ||
-          (cfg_.engine.playouts > 0 && done >= cfg_.engine.playouts) || s.root_proven != 0)
-        break;
-    }
-    const SearchSummary s = mcts_.summary();
+      move.seconds =
+          move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size());
+    const SearchSummary& s =
+        analysis == nullptr
+            ? search_.search(move)
+            : search_.search(
+                  move,
+                  [&](const SearchSummary& slice) { return (*analysis)(infos(state, slice)); },
+                  limits.until_stopped);
     if (s.children.empty()) return go::kNoPoint;
-    const ChildInfo& best = s.children.front();
-    *resign = cfg_.resign_winrate > 0 && best.visits >= 100 &&
-              0.5f * (best.q + 1.0f) < cfg_.resign_winrate && best.proven <= 0;
+    *resign = search_.wants_resign(cfg_.resign_winrate);
     // One line a move for the front end's log: what this move's search did.
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr,
-                 "arbor gtp: %d visits in %.2f s (%.0f visits/s); %s with %d visits, win rate "
-                 "%.1f%%; %u nodes\n",
-                 done, seconds, done / std::max(seconds, 1e-9),
-                 state.action_to_string(best.action).c_str(), best.visits, 50.0 * (best.q + 1.0),
-                 s.nodes);
-    return state.point_of(best.action);
+    std::fprintf(stderr, "arbor gtp: %s\n", search_.report().c_str());
+    return state.point_of(s.best_action());
   }
 
   void reset() override { synced_ = false; }
@@ -111,22 +76,26 @@ class SearchGoPlayer final : public gtp::GoPlayer {
   // Keeps the tree when the new position follows the searched one by the
   // moves played since (our own and the opponent's); otherwise starts anew.
   void sync(const go::State& state) {
-    const go::State& root = mcts_.root_state();
-    bool reuse = synced_ && root.size() == state.size() &&
-                 root.moves().size() <= state.moves().size() && root.setup() == state.setup() &&
-                 root.rules() == state.rules();
-    for (std::size_t i = 0; reuse && i < root.moves().size(); ++i)
-      reuse = root.moves()[i] == state.moves()[i];
-    if (reuse) {
-      for (std::size_t i = root.moves().size(); reuse && i < state.moves().size(); ++i) {
-        const go::Move m = state.moves()[i];
-        const go::State& at = mcts_.root_state();
-        reuse = at.color_to_move() == m.color && at.is_legal(at.action_of(m.point));
-        if (reuse) mcts_.advance(at.action_of(m.point));
-      }
-      reuse = reuse && mcts_.root_state().hash() == state.hash();
+    const go::State& root = search_.root_state();
+    bool follows = synced_ && root.size() == state.size() &&
+                   root.moves().size() <= state.moves().size() && root.setup() == state.setup() &&
+                   root.rules() == state.rules();
+    for (std::size_t i = 0; follows && i < root.moves().size(); ++i)
+      follows = root.moves()[i] == state.moves()[i];
+    // The moves since must alternate from the side to move at the root.
+    std::vector<Action> played;
+    go::Color to_move = root.color_to_move();
+    for (std::size_t i = root.moves().size(); follows && i < state.moves().size(); ++i) {
+      const go::Move m = state.moves()[i];
+      follows = m.color == to_move;
+      played.push_back(root.action_of(m.point));
+      to_move = go::opponent(to_move);
     }
-    if (!reuse) mcts_.set_root(state);
+    if (follows) {
+      search_.follow(state, played);
+    } else {
+      search_.restart(state);
+    }
     synced_ = true;
   }
 
@@ -152,10 +121,9 @@ class SearchGoPlayer final : public gtp::GoPlayer {
   }
 
   GtpCommandConfig cfg_;
-  std::shared_ptr<const void> nets_;  // declared before the search: destroyed after it
   int net_size_;
-  Mcts<go::State, E> mcts_;
-  bool synced_ = false;
+  SearchPlayer<go::State, E> search_;
+  bool synced_ = false;  // false after clear_board: the next move starts a fresh tree
 };
 
 // Uniform random moves that never fill a single-point eye of one's own
@@ -201,45 +169,24 @@ class DefaultGoPlayer final : public gtp::GoPlayer {
   std::unique_ptr<gtp::GoPlayer> uct_;
 };
 
-SearchConfig puct_config_of(const EngineSettings& e) {
-  SearchConfig c = search_config_of(e);
-  c.rule = SelectionRule::kPuct;
-  c.expand_visits = 0;
-  return c;
-}
-
-std::unique_ptr<gtp::GoPlayer> make_go_player(const GtpCommandConfig& cfg) {
+// The player `cfg.engine` names; zero and alphago without their nets play
+// the shipped 9x9 ones.
+std::unique_ptr<gtp::GoPlayer> make_go_player(GtpCommandConfig cfg) {
+  use_shipped_go9_nets(cfg.engine);
   const EngineSettings& e = cfg.engine;
   if (e.engine == "random")
     return std::make_unique<RandomGoPlayer>(static_cast<std::uint64_t>(e.seed));
-  if (e.engine == "uct")
-    return std::make_unique<SearchGoPlayer<RolloutEvaluator>>(cfg, search_config_of(e),
-                                                              RolloutEvaluator{});
-  if (e.engine == "zero") {
-    if (e.model.empty()) throw ConfigError("model: --engine zero needs a weight file (--model)");
-    const int size = go_size_of_net(e.model, "model");
-    auto net = std::make_shared<LoadedNetForSearch<go::State>>(e.model, go::State(size), "model");
-    return std::make_unique<SearchGoPlayer<BatchingEvaluator<go::State, nn::InferenceNet>>>(
-        cfg, puct_config_of(e), net->evaluator(), net, size);
-  }
-  if (e.engine == "alphago") {
-    if (e.model.empty())
-      throw ConfigError("model: --engine alphago needs the SL policy net (--model)");
-    const int size = go_size_of_net(e.model, "model");
-    auto nets = std::make_shared<AlphaGoNets<go::State>>(e, go::State(size));
-    return std::make_unique<SearchGoPlayer<AlphaGoLeaf<go::State>>>(cfg, puct_config_of(e),
-                                                                    nets->leaf(), nets, size);
-  }
-  throw ConfigError("engine '" + e.engine + "' does not play Go");
-}
-
-// The shipped 9x9 Go net: in $ARBOR_MODELS_DIR, else in the source tree's
-// models/ (where a built tree finds it). Empty when there is none.
-std::string default_go_net() {
-  const char* env = std::getenv("ARBOR_MODELS_DIR");
-  const std::filesystem::path path =
-      std::filesystem::path(env != nullptr ? env : ARBOR_MODELS_DIR) / "go9-zero.arbnn";
-  return std::filesystem::is_regular_file(path) ? path.string() : std::string();
+  if (e.engine != "uct" && !searches_with_nets(e))
+    throw ConfigError("engine '" + e.engine + "' does not play Go");
+  // A net plays the board it was trained for; UCT any board.
+  int net_size = 0;
+  if (searches_with_nets(e) && !e.model.empty()) net_size = go_size_of_net(e.model, "model");
+  return make_search_engine(
+      e, go::State(net_size == 0 ? 9 : net_size),
+      [&]<class E>(const SearchConfig& config, E evaluator, std::shared_ptr<const void> nets) {
+        return std::unique_ptr<gtp::GoPlayer>(std::make_unique<SearchGoPlayer<E>>(
+            cfg, config, std::move(evaluator), std::move(nets), net_size));
+      });
 }
 
 // Without --engine: Arbor-Zero with --model, or else with the shipped net
@@ -247,7 +194,8 @@ std::string default_go_net() {
 // given), on the net's board size; plain UCT on other sizes, or everywhere
 // when there is no net.
 std::unique_ptr<gtp::GoPlayer> make_default_go_player(GtpCommandConfig cfg, bool playouts_given) {
-  const std::string net = cfg.engine.model.empty() ? default_go_net() : cfg.engine.model;
+  const std::string net =
+      cfg.engine.model.empty() ? shipped_model("go9-zero.arbnn") : cfg.engine.model;
   if (net.empty()) return make_go_player(cfg);
   GtpCommandConfig zero = cfg;
   zero.engine.engine = "zero";
@@ -277,10 +225,7 @@ Command add_gtp_command(CLI::App& parent) {
   return {app, [cfg, options] {
             options->resolve();
             check_engine_settings(*options, cfg->engine, "");
-            if (options->print_config_requested()) {
-              std::cout << options->to_toml();
-              return 0;
-            }
+            if (options->print_config_if_requested()) return 0;
             gtp::GtpConfig g;
             g.version = ARBOR_VERSION;
             g.ownership_playouts = cfg->ownership_playouts;

@@ -1,39 +1,38 @@
-// The built-in players that `arbor play` and `arbor duel` put at the board:
-// uniform random, and UCT with rollouts (tree reuse between moves).
+// The players that `arbor play` and `arbor duel` put at the board: uniform
+// random, and a search (cli/search_engines.h builds the one an engine
+// setting names).
 #pragma once
 
 #include <memory>
 #include <string>
 
-#include "engine/mcts.h"
+#include "cli/search_options.h"
+#include "engine/search_player.h"
 
 namespace arbor::cli {
 
-struct EngineSettings {
-  std::string engine = "uct";  // uct | random
+// What picks and limits an engine, besides the knobs of its search.
+struct EngineSettings : SearchOptions {
+  std::string engine = "uct";  // uct | random | zero | alphago (Stratego: its bots)
   int playouts = 10000;        // per move; 0: no playout limit
   double seconds = 0.0;        // per move; 0: no time limit
-  int threads = 1;
-  double c_uct = 1.4142135623730951;
-  bool c_uct_given = false;  // set by the user: the Stratego bots otherwise keep their own
-  int expand_visits = 1;
-  std::int64_t max_memory_mb = 1024;
-  std::int64_t seed = 1;
-  std::string model;          // zero: the weight file; alphago: the SL policy net
-  std::string value_model;    // alphago: the value net
-  std::string rollout_model;  // alphago: the fast rollout policy
-  double lambda = 0.5;        // alphago: the rollout's share of a leaf's value
+  bool c_uct_given = false;    // set by the user: the Stratego bots otherwise keep their own
+  std::string model;           // zero: the weight file; alphago: the SL policy net
+  std::string value_model;     // alphago: the value net
+  std::string rollout_model;   // alphago: the fast rollout policy
+  double lambda = 0.5;         // alphago: the rollout's share of a leaf's value
 };
 
-// The search configuration an engine's settings describe (UCT, rollouts).
+// The search configuration of an engine: UCB1 for UCT with rollouts, PUCT
+// for the engines whose evaluator gives priors (zero, alphago), which
+// expand a leaf at its first visit: one evaluation gives its value and
+// the priors of its children.
 inline SearchConfig search_config_of(const EngineSettings& e) {
-  SearchConfig c;
-  c.rule = SelectionRule::kUcb1;
-  c.c_uct = static_cast<float>(e.c_uct);
-  c.expand_visits = e.expand_visits;
-  c.threads = e.threads;
-  c.max_memory = static_cast<std::size_t>(e.max_memory_mb) << 20;
-  c.seed = static_cast<std::uint64_t>(e.seed);
+  return search_config_of(e, SelectionRule::kUcb1);
+}
+inline SearchConfig puct_config_of(const EngineSettings& e) {
+  SearchConfig c = search_config_of(e, SelectionRule::kPuct);
+  c.expand_visits = 0;
   return c;
 }
 
@@ -68,53 +67,29 @@ class RandomPlayer final : public Player<S> {
   Rng rng_;
 };
 
-template <Game S>
-class UctPlayer final : public Player<S> {
+// A search at the board (UCT, Arbor-Zero, AlphaGo-style: the evaluator
+// says which): the settings' playout and time limits, the tree kept
+// between moves.
+template <Game S, class E>
+class SearchBot final : public Player<S> {
  public:
-  explicit UctPlayer(const EngineSettings& e)
-      : settings_(e), mcts_(search_config_of(e), RolloutEvaluator{}) {}
+  SearchBot(const EngineSettings& e, const SearchConfig& config, E evaluator,
+            std::shared_ptr<const void> keep_alive)
+      : settings_(e), search_(config, std::move(evaluator), std::move(keep_alive)) {}
 
   Action choose(const S& state) override {
-    if (!synced_ || !(mcts_.root_state().hash() == state.hash())) mcts_.set_root(state);
+    search_.sync(state);
     SearchLimits limits;
     limits.playouts = settings_.playouts;
     limits.seconds = settings_.seconds;
-    last_ = mcts_.search(limits);
-    synced_ = true;
-    return last_.best_action();
+    return search_.search(limits).best_action();
   }
-
-  void observe(const S& before, Action action) override {
-    if (synced_ && mcts_.root_state().hash() == before.hash()) {
-      mcts_.advance(action);
-    } else {
-      synced_ = false;
-    }
-  }
-
-  std::string describe_last() const override {
-    if (last_.children.empty()) return {};
-    const ChildInfo& best = last_.children.front();
-    std::string s = std::to_string(best.visits) + " of " + std::to_string(last_.playouts) +
-                    " playouts, win rate " +
-                    std::to_string(static_cast<int>(50.0f * (best.q + 1.0f))) + "%";
-    if (best.proven > 0) s += ", a proven win";
-    if (best.proven < 0) s += ", every move loses";
-    return s;
-  }
+  void observe(const S& before, Action action) override { search_.observe(before, action); }
+  std::string describe_last() const override { return search_.describe(); }
 
  private:
   EngineSettings settings_;
-  Mcts<S, RolloutEvaluator> mcts_;
-  SearchSummary last_;
-  bool synced_ = false;
+  SearchPlayer<S, E> search_;
 };
-
-template <Game S>
-std::unique_ptr<Player<S>> make_player(const EngineSettings& e) {
-  if (e.engine == "random")
-    return std::make_unique<RandomPlayer<S>>(static_cast<std::uint64_t>(e.seed));
-  return std::make_unique<UctPlayer<S>>(e);
-}
 
 }  // namespace arbor::cli

@@ -1,17 +1,20 @@
-// Net-backed players at the board, the tree kept between moves: Arbor-Zero
-// (PUCT with a trained policy-value net, --engine zero --model FILE) and
-// AlphaGo-style search (--engine alphago), for `arbor play` and `arbor duel`.
+// The engines that search, built in one place for every front end: UCT with
+// rollouts (--engine uct), Arbor-Zero (PUCT with a trained policy-value net,
+// --engine zero --model FILE) and AlphaGo-style search (--engine alphago:
+// the SL policy's priors, the value net and rollouts mixed by lambda).
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "cli/options.h"
 #include "cli/players.h"
 #include "cli/zero_run.h"
 #include "engine/batching_evaluator.h"
 #include "engine/mixed_evaluator.h"
+#include "games/go/state.h"
 #include "nn/inference.h"
 #include "nn/linear_policy.h"
 
@@ -48,76 +51,6 @@ class LoadedNetForSearch {
   std::shared_ptr<BatchQueue<nn::InferenceNet>> queue_;  // destroyed before inf_
 };
 
-// PUCT with a net-backed evaluator, the tree kept between moves.
-template <Game S, class E>
-class PuctPlayer : public Player<S> {
- public:
-  Action choose(const S& state) override { return choose(state, settings_.seconds); }
-
-  // The move within a time budget of the caller's (a protocol's clock) as
-  // well as the settings' own playout limit; 0 seconds: no time limit.
-  Action choose(const S& state, double seconds) {
-    if (!synced_ || !(mcts_->root_state().hash() == state.hash())) mcts_->set_root(state);
-    SearchLimits limits;
-    limits.playouts = settings_.playouts;
-    limits.seconds = seconds;
-    last_ = mcts_->search(limits);
-    synced_ = true;
-    return last_.best_action();
-  }
-
-  void observe(const S& before, Action action) override {
-    if (synced_ && mcts_->root_state().hash() == before.hash()) {
-      mcts_->advance(action);
-    } else {
-      synced_ = false;
-    }
-  }
-
-  std::string describe_last() const override {
-    if (last_.children.empty()) return {};
-    const ChildInfo& best = last_.children.front();
-    return std::to_string(best.visits) + " of " + std::to_string(last_.playouts) +
-           " visits, value " + std::to_string(static_cast<int>(50.0f * (best.q + 1.0f))) + "%";
-  }
-
- protected:
-  explicit PuctPlayer(const EngineSettings& e) : settings_(e) {}
-  // Called by the derived constructor once its nets are loaded.
-  void start(E evaluator) {
-    SearchConfig c = search_config_of(settings_);
-    c.rule = SelectionRule::kPuct;
-    c.expand_visits = 0;
-    mcts_ = std::make_unique<Mcts<S, E>>(c, std::move(evaluator));
-  }
-  // The derived class owns the nets; the search goes first.
-  void stop() { mcts_.reset(); }
-
- private:
-  EngineSettings settings_;
-  std::unique_ptr<Mcts<S, E>> mcts_;
-  SearchSummary last_;
-  bool synced_ = false;
-};
-
-template <Game S>
-class ZeroPlayer final : public PuctPlayer<S, BatchingEvaluator<S, nn::InferenceNet>> {
- public:
-  ZeroPlayer(const EngineSettings& e, const S& example)
-      : PuctPlayer<S, BatchingEvaluator<S, nn::InferenceNet>>(e),
-        net_(model_of(e), example, "model") {
-    this->start(net_.evaluator());
-  }
-  ~ZeroPlayer() override { this->stop(); }
-
- private:
-  static const std::string& model_of(const EngineSettings& e) {
-    if (e.model.empty()) throw ConfigError("model: --engine zero needs a weight file (--model)");
-    return e.model;
-  }
-  LoadedNetForSearch<S> net_;
-};
-
 // AlphaGo-style search: PUCT with priors from the SL policy net (--model),
 // leaf values V = (1 - lambda) v + lambda z from the value net
 // (--value-model) and a rollout by the fast rollout policy
@@ -134,6 +67,11 @@ using AlphaGoLeaf = MixedEvaluator<
 template <Game S>
 class AlphaGoNets {
  public:
+  static constexpr const char* kNeedsPolicy =
+      "model: --engine alphago needs the SL policy net (--model)";
+  static constexpr const char* kNeedsValue =
+      "value-model: --engine alphago with lambda below 1 needs a value net";
+
   AlphaGoNets(const EngineSettings& e, const S& example)
       : lambda_(static_cast<float>(e.lambda)), prior_(checked(e), example, "model") {
     if (e.lambda < 1.0) value_.emplace(e.value_model, example, "value-model");
@@ -158,10 +96,8 @@ class AlphaGoNets {
 
  private:
   static const std::string& checked(const EngineSettings& e) {
-    if (e.model.empty())
-      throw ConfigError("model: --engine alphago needs the SL policy net (--model)");
-    if (e.lambda < 1.0 && e.value_model.empty())
-      throw ConfigError("value-model: --engine alphago with lambda below 1 needs a value net");
+    if (e.model.empty()) throw ConfigError(kNeedsPolicy);
+    if (e.lambda < 1.0 && e.value_model.empty()) throw ConfigError(kNeedsValue);
     return e.model;
   }
   float lambda_;
@@ -171,19 +107,6 @@ class AlphaGoNets {
   bool has_rollout_ = false;
 };
 
-template <Game S>
-class AlphaGoPlayer final : public PuctPlayer<S, AlphaGoLeaf<S>> {
- public:
-  AlphaGoPlayer(const EngineSettings& e, const S& example)
-      : PuctPlayer<S, AlphaGoLeaf<S>>(e), nets_(e, example) {
-    this->start(nets_.leaf());
-  }
-  ~AlphaGoPlayer() override { this->stop(); }
-
- private:
-  AlphaGoNets<S> nets_;
-};
-
 // The board size a Go net was trained for. Throws ConfigError.
 inline int go_size_of_net(const std::string& path, const std::string& flag) {
   try {
@@ -191,6 +114,49 @@ inline int go_size_of_net(const std::string& path, const std::string& flag) {
   } catch (const nn::NnError& err) {
     throw ConfigError(flag + ": " + err.what());
   }
+}
+
+// Whether the engine `e` names searches with nets (and plays only the board
+// they were trained for).
+inline bool searches_with_nets(const EngineSettings& e) {
+  return e.engine == "zero" || e.engine == "alphago";
+}
+
+// Builds the search the engine `e` names, for a game like `example`, and
+// hands its parts to `make(config, evaluator, keep_alive)` (keep_alive
+// holds the nets the evaluator points into); returns what `make` returns,
+// which must be one type for every evaluator. The one place an engine name
+// becomes a search. Throws ConfigError for an engine that does not search
+// this game, or a net file that is missing, damaged or for another game.
+template <Game S, class Make>
+auto make_search_engine(const EngineSettings& e, const S& example, Make&& make) {
+  if (e.engine == "zero") {
+    if (e.model.empty()) throw ConfigError("model: --engine zero needs a weight file (--model)");
+    auto net = std::make_shared<LoadedNetForSearch<S>>(e.model, example, "model");
+    return make(puct_config_of(e), net->evaluator(), std::shared_ptr<const void>(net));
+  }
+  if (e.engine == "alphago") {
+    // The AlphaGo pipeline (its rollout features, its nets) is Go's.
+    if constexpr (std::is_same_v<S, go::State>) {
+      auto nets = std::make_shared<AlphaGoNets<S>>(e, example);
+      return make(puct_config_of(e), nets->leaf(), std::shared_ptr<const void>(nets));
+    } else {
+      throw ConfigError("engine alphago plays Go only");
+    }
+  }
+  if (e.engine != "uct") throw ConfigError("engine '" + e.engine + "' does not search this game");
+  return make(search_config_of(e), RolloutEvaluator{}, std::shared_ptr<const void>());
+}
+
+// The player at the board for `arbor play` and `arbor duel`.
+template <Game S>
+std::unique_ptr<Player<S>> make_search_bot(const EngineSettings& e, const S& example) {
+  return make_search_engine(
+      e, example,
+      [&]<class E>(const SearchConfig& config, E evaluator, std::shared_ptr<const void> keep) {
+        return std::unique_ptr<Player<S>>(
+            std::make_unique<SearchBot<S, E>>(e, config, std::move(evaluator), std::move(keep)));
+      });
 }
 
 }  // namespace arbor::cli

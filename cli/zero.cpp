@@ -17,6 +17,7 @@
 #include "cli/game_choice.h"
 #include "cli/options.h"
 #include "cli/report.h"
+#include "cli/search_options.h"
 #include "cli/zero_run.h"
 #include "core/sha256.h"
 #include "engine/batching_evaluator.h"
@@ -28,6 +29,14 @@
 
 namespace arbor::cli {
 namespace {
+
+// Self-play's search knobs, at their defaults (default_selfplay_search).
+SearchOptions selfplay_search_options() {
+  SearchOptions s;
+  s.dirichlet_epsilon = 0.25;
+  s.max_memory_mb = 256;
+  return s;
+}
 
 struct ZeroConfig {
   std::string db;
@@ -41,8 +50,10 @@ struct ZeroConfig {
   int visits = 100;
   int temperature_moves = 8;
   double fast_share = 0.0;
+  int fast_visits = 32;
   double resign_value = -0.95;       // the threshold, or where its calibration starts
   double false_resign_share = 0.05;  // 0: the threshold stays as given
+  SearchOptions search = selfplay_search_options();
   // training
   int steps = 100;
   int batch = 128;
@@ -79,6 +90,7 @@ void add_selfplay(Options& o, ZeroConfig& c) {
   o.add("temperature-moves", &c.temperature_moves, "Plies sampled at temperature 1", 0, 1000);
   o.add("fast-share", &c.fast_share, "Share of moves searched fast and not stored (playout cap)",
         0.0, 1.0);
+  o.add("fast-visits", &c.fast_visits, "Visits of a fast move (with --fast-share)", 1, 1'000'000);
   o.add("resign-value", &c.resign_value,
         "Resign below this root value (-1: never); with --false-resign-share, until the "
         "no-resign games calibrate it",
@@ -87,6 +99,7 @@ void add_selfplay(Options& o, ZeroConfig& c) {
         "Calibrate the resign threshold so that at most this share of the no-resign games would "
         "have resigned wrongly (0: keep --resign-value)",
         0.0, 1.0);
+  add_search_options(o, c.search, "", kKnobsPuct | kKnobsExpand | kKnobsNoise | kKnobsMemory);
 }
 void add_train(Options& o, ZeroConfig& c) {
   o.add("steps", &c.steps, "Training steps", 1, 100'000'000);
@@ -185,9 +198,11 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
   std::atomic<int> next_queue{0};
   auto cache = std::make_shared<EvalCache>(1 << 16);
   selfplay::SelfplayConfig sc;
+  sc.search = search_config_of(c.search, SelectionRule::kPuct);
   sc.visits = c.visits;
   sc.temperature_moves = c.temperature_moves;
   sc.fast_share = c.fast_share;
+  sc.fast_visits = c.fast_visits;
   sc.resign_value = static_cast<float>(c.resign_value);
   if (c.false_resign_share > 0) {
     // AlphaGo Zero kept false resigns under 5% this way. The newest games
@@ -355,8 +370,7 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
   }
   return {app, [=] {
             opts->resolve();
-            if (opts->print_config_requested())
-              return std::fputs(opts->to_toml().c_str(), stdout), 0;
+            if (opts->print_config_if_requested()) return 0;
             return run_reporting_errors(name_of(*app), [&] {
               auto store = open_run(*cfg);
               return with_game<ZeroGames>(cfg->game, [&](const auto& start) {

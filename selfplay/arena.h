@@ -3,7 +3,7 @@
 // `opening_plies` moves are sampled by visit count so that the games differ.
 #pragma once
 
-#include "engine/mcts.h"
+#include "engine/search_player.h"
 
 namespace arbor::selfplay {
 
@@ -14,25 +14,27 @@ float arena_game(const S& start, const EvalA& a, SearchConfig config_a, int visi
                  bool a_first, std::uint64_t seed, int max_plies = 1000) {
   Rng rng(seed);
   config_a.seed = config_b.seed = rng.next();
-  Mcts<S, EvalA> ma(config_a, a);
-  Mcts<S, EvalB> mb(config_b, b);
+  SearchPlayer<S, EvalA> pa(config_a, a);
+  SearchPlayer<S, EvalB> pb(config_b, b);
   S state = start;
-  ma.set_root(state);
-  mb.set_root(state);
+  pa.restart(state);
+  pb.restart(state);
   const int a_player = a_first ? start.to_move() : 1 - start.to_move();
   for (int ply = 0; !state.is_terminal() && ply < max_plies; ++ply) {
     const float tau = ply < opening_plies ? 1.0f : 0.0f;
     Action move;
     if (state.to_move() == a_player) {
-      ma.search(visits_a);
-      move = ma.choose_action(tau, rng);
+      pa.sync(state);
+      pa.search(visits_a);
+      move = pa.choose(tau, rng);
     } else {
-      mb.search(visits_b);
-      move = mb.choose_action(tau, rng);
+      pb.sync(state);
+      pb.search(visits_b);
+      move = pb.choose(tau, rng);
     }
+    pa.observe(state, move);
+    pb.observe(state, move);
     state.apply(move);
-    ma.advance(move);
-    mb.advance(move);
   }
   return state.is_terminal() ? state.returns()[a_player] : 0.0f;
 }

@@ -19,12 +19,21 @@
 
 namespace arbor::selfplay {
 
+// PUCT with AlphaZero's root noise (a quarter of the prior, alpha 10 /
+// legal moves) and a 256 MiB tree: several games search at once.
+inline SearchConfig default_selfplay_search() {
+  SearchConfig sc;
+  sc.rule = SelectionRule::kPuct;
+  sc.dirichlet_epsilon = 0.25f;
+  sc.max_memory = std::size_t{256} << 20;
+  return sc;
+}
+
 struct SelfplayConfig {
   int visits = 200;
-  float c_puct = 1.5f;
-  float dirichlet_epsilon = 0.25f;
-  float dirichlet_alpha = 0.0f;  // 0: 10 / legal moves
-  int temperature_moves = 8;     // tau = 1 for these plies, then the most visited move
+  // Each game's search; its seed and threads are set per game.
+  SearchConfig search = default_selfplay_search();
+  int temperature_moves = 8;  // tau = 1 for these plies, then the most visited move
   // Resign when the root value for the mover stays below this; a share of
   // games never resigns, to measure how often resigning would have been wrong.
   float resign_value = -0.95f;
@@ -48,14 +57,9 @@ template <Game S, class Eval>
 PlayedGame play_game(const S& start, const SelfplayConfig& cfg, const Eval& eval,
                      std::uint64_t seed) {
   Rng rng(seed);
-  SearchConfig sc;
-  sc.rule = SelectionRule::kPuct;
-  sc.c_puct = cfg.c_puct;
-  sc.dirichlet_epsilon = cfg.dirichlet_epsilon;
-  sc.dirichlet_alpha = cfg.dirichlet_alpha;
-  sc.threads = 1;
+  SearchConfig sc = cfg.search;
+  sc.threads = 1;  // games run side by side, one search thread each
   sc.seed = rng.next();
-  sc.max_memory = std::size_t{256} << 20;
   Mcts<S, Eval> mcts(sc, eval);
   PlayedGame out;
   out.record.seed = seed;

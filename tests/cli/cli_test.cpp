@@ -244,6 +244,75 @@ TEST(Cli, GtpPlaysTheShippedNetOn9x9ByDefault) {
   EXPECT_EQ(chosen.first, first_move(dir.path(), 9, {"--engine", "zero", "--model", other}).first);
 }
 
+// The search's knobs have one spelling everywhere a search runs, and the
+// resolved values print with --print-config.
+TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
+  const std::vector<std::pair<std::string, std::string>> commands{
+      {"play", ""},   {"gtp", ""},      {"gomocup", ""}, {"duel", "a-"},
+      {"duel", "b-"}, {"selfplay", ""}, {"loop", ""}};
+  const std::vector<std::pair<std::string, std::string>> knobs{
+      {"c-puct", "2.5"},          {"fpu", "loss"},
+      {"fpu-reduction", "0.125"}, {"dirichlet-epsilon", "0.375"},
+      {"dirichlet-alpha", "0.5"}, {"expand-visits", "3"},
+      {"max-memory-mb", "77"}};
+  for (const auto& [command, prefix] : commands) {
+    std::vector<std::string> argv{kArbor, command, "--print-config"};
+    if (command == "selfplay" || command == "loop") argv.insert(argv.end(), {"--db", "x.sqlite"});
+    for (const auto& [key, value] : knobs) argv.insert(argv.end(), {"--" + prefix + key, value});
+    const auto r = run_process(argv);
+    ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
+    for (const auto& [key, value] : knobs) {
+      const std::string line =
+          prefix + key + " = " + (key == "fpu" ? "'" + value + "'" : value) + "\n";
+      EXPECT_NE(r.out.find(line), std::string::npos) << command << " lacks " << line << r.out;
+    }
+  }
+}
+
+// The knobs reach Arbor-Zero's search at the GTP board: with one thread and
+// a fixed seed the same settings give the same search, and another c_puct
+// or first-play urgency another (the stderr line gives the chosen move's
+// visits and win rate).
+TEST(Cli, GtpSearchFlagsReachTheSearch) {
+  const auto chosen = [](std::vector<std::string> extra) {
+    std::vector<std::string> argv{kArbor, "gtp",    "--engine", "zero",      "--playouts",
+                                  "300",  "--seed", "3",        "--threads", "1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    const auto r = run_process(argv, "boardsize 9\ngenmove b\nquit\n");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const std::size_t at = r.err.find("arbor gtp: 300 visits in ");
+    EXPECT_NE(at, std::string::npos) << r.err;
+    return at == std::string::npos
+               ? std::string()
+               : r.err.substr(r.err.find("); ", at), r.err.find("; ", r.err.find("); ", at) + 3));
+  };
+  const std::string base = chosen({});
+  EXPECT_NE(base.find(" visits, win rate "), std::string::npos) << base;
+  EXPECT_EQ(base, chosen({"--c-puct", "1.5"}));
+  EXPECT_NE(base, chosen({"--c-puct", "0.05"}));
+  EXPECT_NE(base, chosen({"--fpu", "loss"}));
+}
+
+// --engine zero and --engine alphago without their weight files play the
+// nets shipped in models/ on 9x9, at the GTP board and in duel.
+TEST(Cli, EnginesWithoutTheirNetsPlayTheShipped9x9Ones) {
+  const auto r =
+      run_process({kArbor, "gtp", "--engine", "alphago", "--playouts", "30", "--threads", "1"},
+                  "boardsize 9\ngenmove b\nboardsize 7\nquit\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\n\n= "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n\n? unacceptable size"), std::string::npos) << r.out;  // 9x9 only
+  const auto duel = run_process({kArbor, "duel", "--games", "1", "--a-engine", "alphago",
+                                 "--a-playouts", "20", "--b-engine", "zero", "--b-playouts", "20"});
+  ASSERT_EQ(duel.exit_code, 0) << duel.err;
+  EXPECT_NE(duel.out.find("a (alphago) against b (zero): "), std::string::npos) << duel.out;
+  // A board the shipped nets were not trained for still needs a net named.
+  const auto seven = run_process({kArbor, "duel", "--games", "1", "--size", "7", "--a-engine",
+                                  "alphago", "--a-playouts", "20"});
+  EXPECT_NE(seven.exit_code, 0);
+  EXPECT_NE(seven.err.find("needs the SL policy net"), std::string::npos) << seven.err;
+}
+
 TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
   testing::TempDir dir;
   const auto r =

@@ -1,0 +1,59 @@
+#include "cli/search_options.h"
+
+#include <limits>
+
+namespace arbor::cli {
+
+void add_search_options(Options& options, SearchOptions& s, const std::string& prefix,
+                        unsigned knobs) {
+  if (knobs & kKnobsPuct) {
+    options.add(prefix + "c-puct", &s.c_puct, "PUCT exploration constant (zero, alphago)", 0.0,
+                100.0);
+    options.add(prefix + "fpu", &s.fpu,
+                "PUCT value of an unvisited move: the parent's minus --fpu-reduction, or a loss",
+                {"parent-minus", "loss"});
+    options.add(prefix + "fpu-reduction", &s.fpu_reduction,
+                "PUCT first-play urgency below the parent's value (with --fpu parent-minus)", 0.0,
+                2.0);
+  }
+  if (knobs & kKnobsUct)
+    options.add(prefix + "c-uct", &s.c_uct,
+                "UCB1 exploration constant (Stratego's pimc and ismcts: their own when not given)",
+                0.0, 100.0);
+  if (knobs & kKnobsExpand)
+    options.add(prefix + "expand-visits", &s.expand_visits,
+                "Visits a leaf gets before it is expanded (0: at its first visit, as zero and "
+                "alphago at the board always do)",
+                0, 1 << 20);
+  if (knobs & kKnobsNoise) {
+    options.add(prefix + "dirichlet-epsilon", &s.dirichlet_epsilon,
+                "Share of Dirichlet noise in the root priors (0: none)", 0.0, 1.0);
+    options.add(prefix + "dirichlet-alpha", &s.dirichlet_alpha,
+                "Dirichlet concentration (0: 10 / legal moves)", 0.0, 100.0);
+  }
+  if (knobs & kKnobsThreads) options.add(prefix + "threads", &s.threads, "Search threads", 1, 256);
+  if (knobs & kKnobsMemory)
+    options.add(prefix + "max-memory-mb", &s.max_memory_mb, "Cap on the search tree, MiB", 1,
+                1 << 20);
+  if (knobs & kKnobsSeed)
+    options.add(prefix + "seed", &s.seed, "Seed of the engine's random choices", 0,
+                std::numeric_limits<std::int64_t>::max());
+}
+
+SearchConfig search_config_of(const SearchOptions& s, SelectionRule rule) {
+  SearchConfig c;
+  c.rule = rule;
+  c.c_uct = static_cast<float>(s.c_uct);
+  c.c_puct = static_cast<float>(s.c_puct);
+  c.first_play = s.fpu == "loss" ? FirstPlay::kLoss : FirstPlay::kParentMinus;
+  c.fpu_reduction = static_cast<float>(s.fpu_reduction);
+  c.expand_visits = s.expand_visits;
+  c.dirichlet_epsilon = static_cast<float>(s.dirichlet_epsilon);
+  c.dirichlet_alpha = static_cast<float>(s.dirichlet_alpha);
+  c.threads = s.threads;
+  c.max_memory = static_cast<std::size_t>(s.max_memory_mb) << 20;
+  c.seed = static_cast<std::uint64_t>(s.seed);
+  return c;
+}
+
+}  // namespace arbor::cli

@@ -47,7 +47,11 @@ class SearchGoPlayer final : public gtp::GoPlayer {
       const std::function<bool(const std::vector<gtp::MoveInfo>&)>* analysis) override {
     go::State state = position;
     state.set_to_move(color);
-    state.resume();  // asked to move after two passes: the game goes on
+    // Asked to move after two passes, the game goes on (cleanup). After one
+    // pass it must not: our pass then ends the game, and the search has to
+    // see that end (the board's count) at once, or it passes a game that
+    // the count loses, with dead stones left in its area.
+    if (state.passes() >= 2) state.resume();
     sync(state);
     SearchLimits move;
     move.stop_when_proven = !limits.until_stopped;

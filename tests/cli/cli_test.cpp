@@ -313,6 +313,31 @@ TEST(Cli, EnginesWithoutTheirNetsPlayTheShipped9x9Ones) {
   EXPECT_NE(seven.err.find("needs the SL policy net"), std::string::npos) << seven.err;
 }
 
+// After the opponent's pass, a pass of ours ends the game, and the search
+// must see that end as it is scored (area, as the board stands). 5x5, komi
+// 0.5, White's wall on C, Black's on D: White's area is 15 points to 10
+// and White ends it by passing; a black stone on A1 makes all of White's
+// side neutral (B+5.5 on the board), and White plays on to take it.
+TEST(Cli, GtpPassesAfterAPassOnlyWhenTheBoardCountWins) {
+  const auto reply = [](const std::string& extra) {
+    std::string in = "boardsize 5\nclear_board\nkomi 0.5\n";
+    for (const char* p : {"C1", "C2", "C3", "C4", "C5"}) in += std::string("play w ") + p + "\n";
+    for (const char* p : {"D1", "D2", "D3", "D4", "D5"}) in += std::string("play b ") + p + "\n";
+    in += extra + "play b pass\ngenmove w\nquit\n";
+    const auto r = run_process(
+        {kArbor, "gtp", "--engine", "uct", "--playouts", "3000", "--threads", "1", "--seed", "1"},
+        in);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const std::size_t at = r.out.rfind("= ");
+    return at == std::string::npos ? std::string()
+                                   : r.out.substr(at + 2, r.out.find('\n', at) - at - 2);
+  };
+  EXPECT_EQ(reply(""), "pass");
+  const std::string behind = reply("play b A1\n");
+  EXPECT_FALSE(behind.empty());
+  EXPECT_NE(behind, "pass");
+}
+
 TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
   testing::TempDir dir;
   const auto r =

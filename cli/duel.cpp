@@ -76,12 +76,15 @@ int duel(const S& start, const DuelConfig& cfg) {
 
 }  // namespace
 
+// The games a duel seats.
+using DuelGames = Games<go::State, tictactoe::State, gomoku::State, stratego::State>;
+
 Command add_duel_command(CLI::App& parent) {
   CLI::App* app = add_subcommand(
       parent, "duel", "Two built-in engines play a series of games, colours alternating");
   auto cfg = std::make_shared<DuelConfig>();
   auto options = std::make_shared<Options>(*app);
-  add_game_options(*options, cfg->game, {"go", "tictactoe", "gomoku", "stratego"});
+  add_game_options(*options, cfg->game, DuelGames{});
   options->add("games", &cfg->games, "Number of games", 1, 1'000'000);
   add_engine_options(*options, cfg->a, "a-");
   add_engine_options(*options, cfg->b, "b-");
@@ -90,7 +93,8 @@ Command add_duel_command(CLI::App& parent) {
             check_engine_settings(*options, cfg->a, "a-");
             check_engine_settings(*options, cfg->b, "b-");
             if (options->print_config_if_requested()) return 0;
-            return with_game(cfg->game, [&](const auto& start) { return duel(start, *cfg); });
+            return with_game<DuelGames>(cfg->game,
+                                        [&](const auto& start) { return duel(start, *cfg); });
           }};
 }
 

@@ -1,13 +1,17 @@
 #include "cli/engine_options.h"
 
+#include <vector>
+
 namespace arbor::cli {
 
 void add_engine_options(Options& options, EngineSettings& e, const std::string& prefix) {
-  options.add(prefix + "engine", &e.engine,
-              "Engine (zero: PUCT with --model; alphago: PUCT with the SL policy --model, "
-              "--value-model, --rollout-model mixed by --lambda; greedy, pimc, ismcts: Stratego "
-              "only)",
-              {"uct", "random", "zero", "alphago", "greedy", "pimc", "ismcts"});
+  std::vector<std::string> names;
+  std::string help = "Engine (";
+  for (const EngineEntry& entry : kEngines) {
+    names.emplace_back(entry.name);
+    help += std::string(names.size() > 1 ? "; " : "") + entry.name + ": " + entry.summary;
+  }
+  options.add(prefix + "engine", &e.engine, help + ")", names);
   options.add(prefix + "model", &e.model,
               "Weight file of the zero engine (alphago: of the SL policy net)");
   options.add(prefix + "value-model", &e.value_model, "alphago: weight file of the value net");
@@ -18,6 +22,13 @@ void add_engine_options(Options& options, EngineSettings& e, const std::string& 
   options.add(prefix + "playouts", &e.playouts, "Playouts per move (0: no limit)", 0, 100'000'000);
   options.add(prefix + "seconds", &e.seconds, "Seconds per move (0: no limit)", 0.0, 86400.0);
   add_search_options(options, e, prefix);
+}
+
+std::string engine_listing() {
+  std::string out;
+  for (const EngineEntry& entry : kEngines)
+    out += std::string("  ") + entry.name + ": " + entry.summary + "\n";
+  return out;
 }
 
 void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix) {

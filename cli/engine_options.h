@@ -8,6 +8,28 @@
 
 namespace arbor::cli {
 
+// The engines, registered once: --engine's choices, its help and the
+// listing in `arbor --help` come from here; make_search_engine
+// (cli/search_engines.h) and the Stratego bots build them.
+struct EngineEntry {
+  const char* name;
+  const char* summary;
+};
+inline constexpr EngineEntry kEngines[] = {
+    {"uct", "UCT with random rollouts (Stratego: information-set MCTS)"},
+    {"random", "uniform random moves"},
+    {"zero", "Arbor-Zero: PUCT with a policy-value net (--model; 9x9 Go: the shipped net)"},
+    {"alphago",
+     "AlphaGo-style: PUCT with the SL policy (--model), the value net (--value-model) and "
+     "rollouts (--rollout-model) mixed by --lambda (9x9 Go: the shipped nets)"},
+    {"greedy", "Stratego: takes known weaker pieces, keeps clear of known stronger ones"},
+    {"pimc", "Stratego: UCT on dealt states of the hidden ranks (PIMC)"},
+    {"ismcts", "Stratego: single-observer information-set MCTS"},
+};
+
+// "name: summary" a line, for help texts.
+std::string engine_listing();
+
 // Registers --{prefix}engine, --{prefix}playouts, ... for `e`.
 void add_engine_options(Options& options, EngineSettings& e, const std::string& prefix);
 

@@ -7,6 +7,8 @@
 
 #include "arbor_version.h"
 #include "cli/command.h"
+#include "cli/engine_options.h"
+#include "cli/game_choice.h"
 #include "cli/options.h"
 #include "cli/report.h"
 
@@ -42,6 +44,12 @@ int main(int argc, char** argv) {
   argv = args.data();
   CLI::App app{"Arbor: Monte Carlo tree search engine for Go, gomoku and Stratego-lite", "arbor"};
   app.require_subcommand(1);
+  {
+    std::string games;
+    for (const std::string& name : arbor::cli::game_names(arbor::cli::AllGames{}))
+      games += (games.empty() ? "" : ", ") + name;
+    app.footer("\nGames: " + games + "\nEngines (--engine):\n" + arbor::cli::engine_listing());
+  }
 
   CLI::App* version = app.add_subcommand("version", "Print the version and the git revision");
   std::vector<arbor::cli::Command> commands;

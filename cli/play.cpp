@@ -86,7 +86,7 @@ Command add_play_command(CLI::App& parent) {
   CLI::App* app = add_subcommand(parent, "play", "Play a game in the terminal against the engine");
   auto cfg = std::make_shared<PlayConfig>();
   auto options = std::make_shared<Options>(*app);
-  add_game_options(*options, cfg->game, {"tictactoe", "nim", "go", "gomoku", "stratego"});
+  add_game_options(*options, cfg->game, AllGames{});
   options->add("human", &cfg->human, "Which side the human takes", {"first", "second", "none"});
   add_engine_options(*options, cfg->engine, "");
   return {app, [cfg, options] {

@@ -75,7 +75,7 @@ struct ZeroConfig {
 
 void add_common(Options& o, ZeroConfig& c) {
   o.add("db", &c.db, "The run's SQLite store (created if missing)");
-  add_game_options(o, c.game, {"tictactoe", "go", "gomoku"});
+  add_game_options(o, c.game, ZeroGames{});
   o.add("seed", &c.seed, "Seed (workers use seed, seed + 1, ...)", 0,
         std::numeric_limits<std::int64_t>::max());
 }

@@ -53,12 +53,14 @@ void compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
 std::string sha256_hex(std::string_view data) {
   std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::size_t i = 0;
-  for (; i + 64 <= data.size(); i += 64)
-    compress(h, reinterpret_cast<const unsigned char*>(data.data() + i));
+  // Whole blocks, then what is left (under 64 bytes: said as % so that the
+  // compiler sees it too).
+  const std::size_t rest = data.size() % 64;
+  const std::size_t i = data.size() - rest;
+  for (std::size_t at = 0; at < i; at += 64)
+    compress(h, reinterpret_cast<const unsigned char*>(data.data() + at));
   // Padding: 0x80, zeros, then the bit length big-endian.
   unsigned char tail[128] = {};
-  const std::size_t rest = data.size() - i;
   for (std::size_t k = 0; k < rest; ++k) tail[k] = static_cast<unsigned char>(data[i + k]);
   tail[rest] = 0x80;
   const std::size_t blocks = rest + 9 > 64 ? 2 : 1;

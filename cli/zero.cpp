@@ -116,13 +116,15 @@ void add_train(Options& o, ZeroConfig& c) {
         "Weight of the value loss (below 1 against over-fitting the few results of a small run)",
         0.0, 100.0);
 }
-void add_gate(Options& o, ZeroConfig& c) {
+// `search` is bound by add_selfplay when the command plays self-play too.
+void add_gate(Options& o, ZeroConfig& c, bool bind_search) {
   o.add("gate-games", &c.gate_games,
         "Gating games (colours alternate); 0: every new generation is promoted unplayed, as in "
         "AlphaZero (measure it against fixed references instead)",
         0, 100000);
   o.add("gate-visits", &c.gate_visits, "Visits per move in gating", 1, 1'000'000);
   o.add("threshold", &c.threshold, "Score the candidate needs to be promoted", 0.0, 1.0);
+  if (bind_search) add_search_options(o, c.search, "", kKnobsPuct | kKnobsExpand | kKnobsMemory);
 }
 
 std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
@@ -298,10 +300,14 @@ int gate_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
                 cand.row.generation, best.row.generation);
     return 0;
   }
+  // The gate plays self-play's search without its root noise.
+  SearchConfig sc = search_config_of(c.search, SelectionRule::kPuct);
+  sc.dirichlet_epsilon = 0.0f;
+  sc.threads = 1;
   for (int k = 0; k < c.gate_games; ++k) {
     const float r = selfplay::arena_game(
-        start, NetEval<S>(qc, true), NetEval<S>(qb, true), c.gate_visits, 2, k % 2 == 0,
-        static_cast<std::uint64_t>(c.seed) * 31 + static_cast<std::uint64_t>(k));
+        start, NetEval<S>(qc, true), sc, c.gate_visits, NetEval<S>(qb, true), sc, c.gate_visits, 2,
+        k % 2 == 0, static_cast<std::uint64_t>(c.seed) * 31 + static_cast<std::uint64_t>(k));
     (r > 0 ? g.wins : r < 0 ? g.losses : g.draws)++;
   }
   const double score = (g.wins + 0.5 * g.draws) / c.gate_games;
@@ -360,7 +366,7 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
   add_common(*opts, *cfg);
   if (phases & 1) add_selfplay(*opts, *cfg);
   if (phases & 2) add_train(*opts, *cfg);
-  if (phases & 4) add_gate(*opts, *cfg);
+  if (phases & 4) add_gate(*opts, *cfg, (phases & 1) == 0);
   if (phases == 7) {
     opts->add("iterations", &cfg->iterations, "Cycles of selfplay, train, gate", 1, 1'000'000);
     opts->add("hours", &cfg->hours,

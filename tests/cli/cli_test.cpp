@@ -249,7 +249,7 @@ TEST(Cli, GtpPlaysTheShippedNetOn9x9ByDefault) {
 TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
   const std::vector<std::pair<std::string, std::string>> commands{
       {"play", ""},   {"gtp", ""},      {"gomocup", ""}, {"duel", "a-"},
-      {"duel", "b-"}, {"selfplay", ""}, {"loop", ""}};
+      {"duel", "b-"}, {"selfplay", ""}, {"loop", ""},    {"gate", ""}};
   const std::vector<std::pair<std::string, std::string>> knobs{
       {"c-puct", "2.5"},          {"fpu", "loss"},
       {"fpu-reduction", "0.125"}, {"dirichlet-epsilon", "0.375"},
@@ -257,11 +257,16 @@ TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
       {"max-memory-mb", "77"}};
   for (const auto& [command, prefix] : commands) {
     std::vector<std::string> argv{kArbor, command, "--print-config"};
-    if (command == "selfplay" || command == "loop") argv.insert(argv.end(), {"--db", "x.sqlite"});
-    for (const auto& [key, value] : knobs) argv.insert(argv.end(), {"--" + prefix + key, value});
+    if (command == "selfplay" || command == "loop" || command == "gate")
+      argv.insert(argv.end(), {"--db", "x.sqlite"});
+    for (const auto& [key, value] : knobs) {
+      if (command == "gate" && key.rfind("dirichlet", 0) == 0) continue;  // no noise in gating
+      argv.insert(argv.end(), {"--" + prefix + key, value});
+    }
     const auto r = run_process(argv);
     ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
     for (const auto& [key, value] : knobs) {
+      if (command == "gate" && key.rfind("dirichlet", 0) == 0) continue;
       const std::string line =
           prefix + key + " = " + (key == "fpu" ? "'" + value + "'" : value) + "\n";
       EXPECT_NE(r.out.find(line), std::string::npos) << command << " lacks " << line << r.out;

@@ -18,8 +18,9 @@ q() { sqlite3 "$db" "$1"; }
 # Games that ended on the board were decided by the scorer, not by Arbor alone.
 [[ $(q "SELECT count(*) FROM match_games WHERE reason LIKE '%scored by area%' AND reason NOT LIKE '%scorer%'") == 0 ]] ||
   fail "a counted game bypassed the scorer"
-wins=$(q "SELECT count(*) FROM match_games WHERE winner = 'a'")
-grep -Eq "^30 playouts +gnugo1 +$wins of 2 " "$out/first.txt" || { cat "$out/first.txt"; fail "table is not the stored $wins of 2"; }
+# A draw (jigo: komi 7 on 81 points) is half a point.
+points=$(printf '%g' "$(q "SELECT sum(CASE winner WHEN 'a' THEN 1.0 WHEN 'b' THEN 0.0 ELSE 0.5 END) FROM match_games")")
+grep -Eq "^30 playouts +gnugo1 +$points of 2 " "$out/first.txt" || { cat "$out/first.txt"; fail "table is not the stored $points of 2"; }
 counted=$(q "SELECT count(*) FROM match_games WHERE reason LIKE '%scored by area%'")
 grep -Eq " [0-9]+/$counted +[0-9.]+\$" "$out/first.txt" || fail "scorer column is not over the $counted counted games"
 run > "$out/second.txt"

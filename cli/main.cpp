@@ -44,12 +44,6 @@ int main(int argc, char** argv) {
   argv = args.data();
   CLI::App app{"Arbor: Monte Carlo tree search engine for Go, gomoku and Stratego-lite", "arbor"};
   app.require_subcommand(1);
-  {
-    std::string games;
-    for (const std::string& name : arbor::cli::game_names(arbor::cli::AllGames{}))
-      games += (games.empty() ? "" : ", ") + name;
-    app.footer("\nGames: " + games + "\nEngines (--engine):\n" + arbor::cli::engine_listing());
-  }
 
   CLI::App* version = app.add_subcommand("version", "Print the version and the git revision");
   std::vector<arbor::cli::Command> commands;
@@ -73,6 +67,13 @@ int main(int argc, char** argv) {
   commands.push_back(arbor::cli::add_value_games_command(app));
   commands.push_back(arbor::cli::add_value_train_command(app));
   commands.push_back(arbor::cli::add_rl_command(app));
+  // Set after the subcommands, which would otherwise inherit it.
+  {
+    std::string games;
+    for (const std::string& name : arbor::cli::game_names(arbor::cli::AllGames{}))
+      games += (games.empty() ? "" : ", ") + name;
+    app.footer("\nGames: " + games + "\nEngines (--engine):\n" + arbor::cli::engine_listing());
+  }
 
   // CLI11 would report a misspelt command as "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

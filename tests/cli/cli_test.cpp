@@ -29,6 +29,12 @@ TEST(Cli, HelpListsTheSubcommands) {
   const auto sub = run_process({kArbor, "play", "--help"});
   EXPECT_EQ(sub.exit_code, 0);
   EXPECT_NE(sub.out.find("--playouts"), std::string::npos);
+  // The registries' listing, on the top-level help only.
+  EXPECT_NE(r.out.find("\nGames: tictactoe, nim, go, gomoku, stratego\n"), std::string::npos)
+      << r.out;
+  for (const char* engine : {"uct", "random", "zero", "alphago", "greedy", "pimc", "ismcts"})
+    EXPECT_NE(r.out.find(std::string("\n  ") + engine + ": "), std::string::npos) << engine;
+  EXPECT_EQ(sub.out.find("Engines (--engine):"), std::string::npos) << sub.out;
 }
 
 TEST(Cli, VersionPrintsNumberAndRevision) {

@@ -163,6 +163,9 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
      << " rollouts |\n|---|---|---|\n";
   if (!nets.empty()) {
     NetPlayer first(nets.front().second);
+    SearchConfig puct = search_config_of(c.search, SelectionRule::kPuct);
+    puct.dirichlet_epsilon = 0.0f;
+    puct.threads = 1;
     SearchConfig uct;
     uct.rule = SelectionRule::kUcb1;
     uct.threads = 1;
@@ -174,13 +177,13 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
         const auto seed = static_cast<std::uint64_t>(c.seed) * 1'000'003 +
                           static_cast<std::uint64_t>(generation) * 10'007 +
                           static_cast<std::uint64_t>(k);
-        const float r1 =
-            selfplay::arena_game(start, NetEval<S>(player.queue, true),
-                                 NetEval<S>(first.queue, true), c.visits, 2, k % 2 == 0, seed);
+        const float r1 = selfplay::arena_game(start, NetEval<S>(player.queue, true), puct, c.visits,
+                                              NetEval<S>(first.queue, true), puct, c.visits, 2,
+                                              k % 2 == 0, seed);
         (r1 > 0 ? a.wins : r1 < 0 ? a.losses : a.draws)++;
-        const float r2 = selfplay::arena_game(
-            start, NetEval<S>(player.queue, true), selfplay::arena_puct_config(), c.visits,
-            RolloutEvaluator{}, uct, c.uct_playouts, 2, k % 2 == 0, seed ^ 0x5bd1e995u);
+        const float r2 = selfplay::arena_game(start, NetEval<S>(player.queue, true), puct, c.visits,
+                                              RolloutEvaluator{}, uct, c.uct_playouts, 2,
+                                              k % 2 == 0, seed ^ 0x5bd1e995u);
         (r2 > 0 ? b.wins : r2 < 0 ? b.losses : b.draws)++;
       }
       for (auto [series, score] : {std::pair{&vs_first, a}, std::pair{&vs_uct, b}}) {
@@ -238,6 +241,7 @@ Command add_report_command(CLI::App& parent) {
   opts->add("max-generations", &cfg->max_generations, "Generations measured, evenly spread", 2,
             100000);
   opts->add("seed", &cfg->seed, "Seed of the games", 0, std::numeric_limits<std::int64_t>::max());
+  add_search_options(*opts, cfg->search, "", kKnobsPuct | kKnobsExpand | kKnobsMemory);
   return {app, [=] {
             opts->resolve();
             if (opts->print_config_if_requested()) return 0;

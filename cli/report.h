@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/search_options.h"
 
 namespace arbor::cli {
 
@@ -19,6 +20,12 @@ struct ReportConfig {
   int uct_playouts = 1000;
   int max_generations = 12;  // evenly spread over the run, always with the first and the last
   std::int64_t seed = 1;
+  // The nets' search (its root noise aside), as in self-play and gating.
+  SearchOptions search = [] {
+    SearchOptions s;
+    s.max_memory_mb = 256;
+    return s;
+  }();
 };
 
 // Writes the report; returns the path of its Markdown page. Throws

@@ -355,6 +355,7 @@ int loop(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   rc.games = c.report_games;
   rc.visits = c.gate_visits;
   rc.seed = c.seed;
+  rc.search = c.search;
   std::printf("report: %s\n", write_report(rc).c_str());
   return 0;
 }

@@ -254,8 +254,8 @@ TEST(Cli, GtpPlaysTheShippedNetOn9x9ByDefault) {
 // resolved values print with --print-config.
 TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
   const std::vector<std::pair<std::string, std::string>> commands{
-      {"play", ""},   {"gtp", ""},      {"gomocup", ""}, {"duel", "a-"},
-      {"duel", "b-"}, {"selfplay", ""}, {"loop", ""},    {"gate", ""}};
+      {"play", ""},     {"gtp", ""},  {"gomocup", ""}, {"duel", "a-"}, {"duel", "b-"},
+      {"selfplay", ""}, {"loop", ""}, {"gate", ""},    {"report", ""}};
   const std::vector<std::pair<std::string, std::string>> knobs{
       {"c-puct", "2.5"},          {"fpu", "loss"},
       {"fpu-reduction", "0.125"}, {"dirichlet-epsilon", "0.375"},
@@ -263,16 +263,17 @@ TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
       {"max-memory-mb", "77"}};
   for (const auto& [command, prefix] : commands) {
     std::vector<std::string> argv{kArbor, command, "--print-config"};
-    if (command == "selfplay" || command == "loop" || command == "gate")
+    const bool no_noise = command == "gate" || command == "report";  // no noise in these games
+    if (command == "selfplay" || command == "loop" || no_noise)
       argv.insert(argv.end(), {"--db", "x.sqlite"});
     for (const auto& [key, value] : knobs) {
-      if (command == "gate" && key.rfind("dirichlet", 0) == 0) continue;  // no noise in gating
+      if (no_noise && key.rfind("dirichlet", 0) == 0) continue;
       argv.insert(argv.end(), {"--" + prefix + key, value});
     }
     const auto r = run_process(argv);
     ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
     for (const auto& [key, value] : knobs) {
-      if (command == "gate" && key.rfind("dirichlet", 0) == 0) continue;
+      if (no_noise && key.rfind("dirichlet", 0) == 0) continue;
       const std::string line =
           prefix + key + " = " + (key == "fpu" ? "'" + value + "'" : value) + "\n";
       EXPECT_NE(r.out.find(line), std::string::npos) << command << " lacks " << line << r.out;

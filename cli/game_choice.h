@@ -92,10 +92,6 @@ template <class... S>
 struct Games {};
 using AllGames = Games<tictactoe::State, nim::State, go::State, gomoku::State, stratego::State>;
 
-template <class T, class... S>
-constexpr bool has_game(Games<S...>) {
-  return (std::is_same_v<T, S> || ...);
-}
 template <class First, class... S>
 First first_game(Games<First, S...>);
 

@@ -48,10 +48,8 @@ class BrainEngine {
     const std::size_t cap = tree_memory_cap(cfg_.engine, budget);
     if (!player_ || cap != cap_ || !(rules_ == state.rules())) {
       player_.reset();
-      EngineSettings e = cfg_.engine;
-      e.max_memory_mb = static_cast<std::int64_t>(cap >> 20);
       player_ = make_search_engine(
-          e, state,
+          cfg_.engine, state,
           [&]<class E>(SearchConfig config, E evaluator, std::shared_ptr<const void> nets) {
             config.max_memory = cap;
             return std::unique_ptr<Search>(
@@ -87,11 +85,6 @@ class BrainEngine {
     // The tree walks the moves played since its root, or starts afresh
     // when the game is not a continuation (BOARD, TAKEBACK).
     void follow(const gomoku::State& state) {
-      if (!started) {
-        player.restart(state);
-        started = true;
-        return;
-      }
       const auto& have = player.root_state().history();
       const auto& want = state.history();
       bool prefix = have.size() <= want.size();
@@ -105,7 +98,6 @@ class BrainEngine {
       player.follow(state, played);
     }
     SearchPlayer<gomoku::State, E> player;
-    bool started = false;
   };
 
   GomocupConfig cfg_;

@@ -74,16 +74,15 @@ class SearchGoPlayer final : public gtp::GoPlayer {
     return state.point_of(s.best_action());
   }
 
-  void reset() override { synced_ = false; }
+  void reset() override { search_.forget(); }
 
  private:
   // Keeps the tree when the new position follows the searched one by the
   // moves played since (our own and the opponent's); otherwise starts anew.
   void sync(const go::State& state) {
     const go::State& root = search_.root_state();
-    bool follows = synced_ && root.size() == state.size() &&
-                   root.moves().size() <= state.moves().size() && root.setup() == state.setup() &&
-                   root.rules() == state.rules();
+    bool follows = root.size() == state.size() && root.moves().size() <= state.moves().size() &&
+                   root.setup() == state.setup() && root.rules() == state.rules();
     for (std::size_t i = 0; follows && i < root.moves().size(); ++i)
       follows = root.moves()[i] == state.moves()[i];
     // The moves since must alternate from the side to move at the root.
@@ -100,7 +99,6 @@ class SearchGoPlayer final : public gtp::GoPlayer {
     } else {
       search_.restart(state);
     }
-    synced_ = true;
   }
 
   static std::vector<gtp::MoveInfo> infos(const go::State& state, const SearchSummary& s) {
@@ -127,7 +125,6 @@ class SearchGoPlayer final : public gtp::GoPlayer {
   GtpCommandConfig cfg_;
   int net_size_;
   SearchPlayer<go::State, E> search_;
-  bool synced_ = false;  // false after clear_board: the next move starts a fresh tree
 };
 
 // Uniform random moves that never fill a single-point eye of one's own

@@ -45,7 +45,6 @@ class Options {
   // Throws ConfigError. Call after the command line has been parsed.
   void resolve();
 
-  bool print_config_requested() const { return print_config_; }
   // With --print-config: prints the resolved configuration as TOML on
   // stdout and returns true (the command then stops).
   bool print_config_if_requested() const;

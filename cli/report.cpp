@@ -163,9 +163,7 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
      << " rollouts |\n|---|---|---|\n";
   if (!nets.empty()) {
     NetPlayer first(nets.front().second);
-    SearchConfig puct = search_config_of(c.search, SelectionRule::kPuct);
-    puct.dirichlet_epsilon = 0.0f;
-    puct.threads = 1;
+    const SearchConfig puct = noiseless_search_of(c.search);
     SearchConfig uct;
     uct.rule = SelectionRule::kUcb1;
     uct.threads = 1;

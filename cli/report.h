@@ -21,11 +21,7 @@ struct ReportConfig {
   int max_generations = 12;  // evenly spread over the run, always with the first and the last
   std::int64_t seed = 1;
   // The nets' search (its root noise aside), as in self-play and gating.
-  SearchOptions search = [] {
-    SearchOptions s;
-    s.max_memory_mb = 256;
-    return s;
-  }();
+  SearchOptions search = selfplay_search_options();
 };
 
 // Writes the report; returns the path of its Markdown page. Throws

@@ -67,11 +67,6 @@ using AlphaGoLeaf = MixedEvaluator<
 template <Game S>
 class AlphaGoNets {
  public:
-  static constexpr const char* kNeedsPolicy =
-      "model: --engine alphago needs the SL policy net (--model)";
-  static constexpr const char* kNeedsValue =
-      "value-model: --engine alphago with lambda below 1 needs a value net";
-
   AlphaGoNets(const EngineSettings& e, const S& example)
       : lambda_(static_cast<float>(e.lambda)), prior_(checked(e), example, "model") {
     if (e.lambda < 1.0) value_.emplace(e.value_model, example, "value-model");
@@ -96,8 +91,10 @@ class AlphaGoNets {
 
  private:
   static const std::string& checked(const EngineSettings& e) {
-    if (e.model.empty()) throw ConfigError(kNeedsPolicy);
-    if (e.lambda < 1.0 && e.value_model.empty()) throw ConfigError(kNeedsValue);
+    if (e.model.empty())
+      throw ConfigError("model: --engine alphago needs the SL policy net (--model)");
+    if (e.lambda < 1.0 && e.value_model.empty())
+      throw ConfigError("value-model: --engine alphago with lambda below 1 needs a value net");
     return e.model;
   }
   float lambda_;

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "selfplay/selfplay.h"
+
 namespace arbor::cli {
 
 void add_search_options(Options& options, SearchOptions& s, const std::string& prefix,
@@ -53,6 +55,32 @@ SearchConfig search_config_of(const SearchOptions& s, SelectionRule rule) {
   c.threads = s.threads;
   c.max_memory = static_cast<std::size_t>(s.max_memory_mb) << 20;
   c.seed = static_cast<std::uint64_t>(s.seed);
+  return c;
+}
+
+SearchOptions search_options_of(const SearchConfig& c) {
+  SearchOptions s;
+  s.c_uct = c.c_uct;
+  s.c_puct = c.c_puct;
+  s.fpu = c.first_play == FirstPlay::kLoss ? "loss" : "parent-minus";
+  s.fpu_reduction = c.fpu_reduction;
+  s.expand_visits = c.expand_visits;
+  s.dirichlet_epsilon = c.dirichlet_epsilon;
+  s.dirichlet_alpha = c.dirichlet_alpha;
+  s.threads = c.threads;
+  s.max_memory_mb = static_cast<std::int64_t>(c.max_memory >> 20);
+  s.seed = static_cast<std::int64_t>(c.seed);
+  return s;
+}
+
+SearchOptions selfplay_search_options() {
+  return search_options_of(selfplay::default_selfplay_search());
+}
+
+SearchConfig noiseless_search_of(const SearchOptions& s) {
+  SearchConfig c = search_config_of(s, SelectionRule::kPuct);
+  c.dirichlet_epsilon = 0.0f;
+  c.threads = 1;
   return c;
 }
 

@@ -44,7 +44,15 @@ enum SearchKnobs : unsigned {
 void add_search_options(Options& options, SearchOptions& s, const std::string& prefix,
                         unsigned knobs = kKnobsAll);
 
-// The SearchConfig for `rule` (its seed included).
+// The SearchConfig for `rule` (its seed included), and back.
 SearchConfig search_config_of(const SearchOptions& s, SelectionRule rule);
+SearchOptions search_options_of(const SearchConfig& c);
+
+// Self-play's knobs at their defaults (selfplay::default_selfplay_search).
+SearchOptions selfplay_search_options();
+
+// How nets meet in gating and reports: the PUCT search of `s` without its
+// root noise, one thread.
+SearchConfig noiseless_search_of(const SearchOptions& s);
 
 }  // namespace arbor::cli

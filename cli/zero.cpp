@@ -30,14 +30,6 @@
 namespace arbor::cli {
 namespace {
 
-// Self-play's search knobs, at their defaults (default_selfplay_search).
-SearchOptions selfplay_search_options() {
-  SearchOptions s;
-  s.dirichlet_epsilon = 0.25;
-  s.max_memory_mb = 256;
-  return s;
-}
-
 struct ZeroConfig {
   std::string db;
   GameChoice game{"tictactoe"};
@@ -301,9 +293,7 @@ int gate_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
     return 0;
   }
   // The gate plays self-play's search without its root noise.
-  SearchConfig sc = search_config_of(c.search, SelectionRule::kPuct);
-  sc.dirichlet_epsilon = 0.0f;
-  sc.threads = 1;
+  const SearchConfig sc = noiseless_search_of(c.search);
   for (int k = 0; k < c.gate_games; ++k) {
     const float r = selfplay::arena_game(
         start, NetEval<S>(qc, true), sc, c.gate_visits, NetEval<S>(qb, true), sc, c.gate_visits, 2,

@@ -50,6 +50,9 @@ class SearchPlayer {
     if (!reuse || !(mcts_.root_state().hash() == state.hash())) restart(state);
   }
 
+  // The next sync or follow starts afresh (a new game at the same board).
+  void forget() { synced_ = false; }
+
   // `action` was played at `before` (by either side): the tree follows it
   // when it stands at `before`; otherwise the next sync starts afresh.
   void observe(const S& before, Action action) {
@@ -60,7 +63,7 @@ class SearchPlayer {
     }
   }
 
-  // Searches the root (sync first) within `limits`.
+  // Searches from the root within `limits` (after sync, follow or restart).
   const SearchSummary& search(const SearchLimits& limits) {
     last_ = mcts_.search(limits);
     return last_;

@@ -47,6 +47,9 @@ find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+# The fleet store's client library (libpq-dev); its server is only for tests.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # The revision is read at configure time; `arbor version` prints it.

@@ -209,6 +209,8 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
 
 std::string write_report(const ReportConfig& c) {
   if (c.db.empty()) throw ConfigError("db: a store file is required");
+  if (selfplay::is_postgres_location(c.db))
+    throw ConfigError("db: " + c.db + ": arbor report does not read a PostgreSQL store yet");
   if (!std::filesystem::exists(c.db)) throw selfplay::StoreError(c.db + ": no such store");
   auto store = selfplay::open_store_read_only(c.db);
   const auto run = store->run();

@@ -90,6 +90,10 @@ inline std::string file_digest(const std::string& path) {
 // The run's store, checked against (or recording) the game and rules.
 inline std::unique_ptr<selfplay::Store> open_run(const std::string& db, const GameChoice& game) {
   if (db.empty()) throw ConfigError("db: a store file is required");
+  // The commands keep a run's nets in files beside its store: a server's
+  // store needs the nets in the store itself first.
+  if (selfplay::is_postgres_location(db))
+    throw ConfigError("db: " + db + ": the commands do not run on a PostgreSQL store yet");
   auto store = selfplay::open_store(db);
   const std::string rules = rules_text(game);
   const auto run = store->run();

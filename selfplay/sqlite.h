@@ -5,18 +5,12 @@
 #include <sqlite3.h>
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
-namespace arbor::selfplay {
+#include "selfplay/store_error.h"
 
-// Every store failure, with a message for the user (the file, the operation,
-// SQLite's own words).
-class StoreError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace arbor::selfplay {
 
 class Statement {
  public:

@@ -1,44 +1,15 @@
-#include <bit>
-#include <ctime>
 #include <mutex>
-#include <sstream>
 #include <type_traits>
 
+#include "selfplay/sqlite.h"
 #include "selfplay/store.h"
+#include "selfplay/store_rows.h"
 
 namespace arbor::selfplay {
 namespace {
 
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string join_moves(const std::vector<int>& moves) {
-  std::string s;
-  for (std::size_t i = 0; i < moves.size(); ++i) s += (i ? " " : "") + std::to_string(moves[i]);
-  return s;
-}
-
-std::vector<int> split_moves(const std::string& s, const std::string& where) {
-  std::vector<int> out;
-  std::istringstream in(s);
-  std::string tok;
-  while (in >> tok) {
-    try {
-      std::size_t used = 0;
-      out.push_back(std::stoi(tok, &used));
-      if (used != tok.size()) throw std::invalid_argument(tok);
-    } catch (const std::exception&) {
-      throw StoreError(where + ": damaged move list ('" + tok + "')");
-    }
-  }
-  return out;
-}
+using rows::join_moves;
+using rows::now_utc;
 
 // Each schema version's statements; migrations run them in order.
 const char* const kSchema[] = {
@@ -243,11 +214,9 @@ class SqliteStore final : public Store {
           db_.handle(),
           "SELECT s.id, s.ply, s.policy, s.z, g.moves FROM samples s JOIN games g ON g.id = s.game "
           "WHERE s.id >= ? ORDER BY s.id LIMIT 1");
-      for (int i = 0; i < n; ++i) {
-        // Ids are dense within a run, so a uniform id is a uniform sample;
-        // a gap (none today) would give its successor.
-        const auto span = static_cast<std::uint64_t>(top - low + 1);
-        const std::int64_t pick = low + static_cast<std::int64_t>(rng.next() % span);
+      // Ids are dense within a run, so a uniform id is a uniform sample; a
+      // gap (none today) would give its successor.
+      for (const std::int64_t pick : rows::window_picks(low, top, n, rng)) {
         st.reset();
         st.bind(1, pick);
         if (!st.step()) continue;
@@ -368,14 +337,9 @@ class SqliteStore final : public Store {
   StoredSample sample_of(const Statement& st) const {
     StoredSample s;
     s.id = st.integer(0);
-    const auto ply = static_cast<std::size_t>(st.integer(1));
     s.policy = decode_policy(st.blob(2));
     s.z = static_cast<float>(st.real(3));
-    std::vector<int> moves = split_moves(st.text(4), db_.path());
-    if (ply > moves.size())
-      throw StoreError(db_.path() + ": sample " + std::to_string(s.id) + " lies beyond its game");
-    moves.resize(ply);
-    s.moves = std::move(moves);
+    s.moves = rows::moves_before(st.text(4), st.integer(1), s.id, db_.path());
     return s;
   }
 
@@ -429,50 +393,15 @@ class SqliteStore final : public Store {
 
 }  // namespace
 
-std::string encode_policy(const std::vector<std::pair<int, float>>& policy) {
-  std::string out;
-  out.reserve(policy.size() * 6);
-  for (const auto& [a, p] : policy) {
-    out.push_back(static_cast<char>(a & 0xFF));
-    out.push_back(static_cast<char>((a >> 8) & 0xFF));
-    const auto bits = std::bit_cast<std::uint32_t>(p);
-    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xFF));
-  }
-  return out;
+namespace rows {
+
+std::unique_ptr<Store> open_sqlite(const std::string& path, bool create) {
+  return std::make_unique<SqliteStore>(path, create);
 }
 
-std::vector<std::pair<int, float>> decode_policy(const std::string& blob) {
-  if (blob.size() % 6 != 0)
-    throw StoreError("damaged policy blob (" + std::to_string(blob.size()) + " bytes)");
-  std::vector<std::pair<int, float>> out;
-  for (std::size_t i = 0; i < blob.size(); i += 6) {
-    const auto b = [&](std::size_t k) {
-      return static_cast<std::uint32_t>(static_cast<unsigned char>(blob[i + k]));
-    };
-    const int a = static_cast<int>(b(0) | (b(1) << 8));
-    const std::uint32_t bits = b(2) | (b(3) << 8) | (b(4) << 16) | (b(5) << 24);
-    out.emplace_back(a, std::bit_cast<float>(bits));
-  }
-  return out;
+std::unique_ptr<Store> open_sqlite_read_only(const std::string& path) {
+  return std::make_unique<SqliteStore>(path, Database::ReadOnly{});
 }
 
-namespace {
-
-void require_sqlite_file(const std::string& location) {
-  if (location.find("://") != std::string::npos)
-    throw StoreError(location + ": only SQLite files are supported as stores for now");
-}
-
-}  // namespace
-
-std::unique_ptr<Store> open_store(const std::string& location, bool create) {
-  require_sqlite_file(location);
-  return std::make_unique<SqliteStore>(location, create);
-}
-
-std::unique_ptr<Store> open_store_read_only(const std::string& location) {
-  require_sqlite_file(location);
-  return std::make_unique<SqliteStore>(location, Database::ReadOnly{});
-}
-
+}  // namespace rows
 }  // namespace arbor::selfplay

@@ -1,10 +1,11 @@
 // Where a training run lives: the run's game and rules, every self-play game
 // with its samples, the model generations, training logs and gate results.
 //
-// The interface is what workers and the trainer see; SQLite (one file per
-// run) is the backend today. A server database for a fleet of self-play
-// machines would be a second implementation of this interface, chosen by
-// open_store() from the location's scheme, with no change to its users.
+// The interface is what workers and the trainer see. Two backends sit
+// behind it, chosen by open_store() from the location: a SQLite file (one
+// machine; the default) or a PostgreSQL server (postgresql://...: a fleet
+// of self-play machines feeding one trainer). Both keep the same schema
+// versions and give the same answers, down to the samples a seed draws.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +16,7 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "selfplay/sqlite.h"
+#include "selfplay/store_error.h"
 
 namespace arbor::selfplay {
 
@@ -140,13 +141,18 @@ class Store {
   virtual std::vector<GateResult> gate_results() = 0;        // in the order played
 };
 
-// "run.sqlite" (any path): the SQLite backend. Creates the file and schema
-// if `create`, migrates an older schema, refuses a newer one.
+// "run.sqlite" (any path): the SQLite backend; "postgresql://user@host/db"
+// (or postgres://): the PostgreSQL backend, on a database that exists (the
+// PG* environment variables and the password file fill in what the URI
+// leaves out; a password in it is refused). Creates the file (if `create`;
+// a server's database is never created) and the schema, migrates an older
+// schema, refuses a newer one.
 std::unique_ptr<Store> open_store(const std::string& location, bool create = true);
 // For readers that change nothing (`arbor report`): works on a store the
 // user may not write to; every write through it fails. The schema must be
 // this build's, since it cannot be migrated.
 std::unique_ptr<Store> open_store_read_only(const std::string& location);
+bool is_postgres_location(const std::string& location);
 
 // Sparse policies as blobs: u16 action, f32 probability, little-endian.
 std::string encode_policy(const std::vector<std::pair<int, float>>& policy);

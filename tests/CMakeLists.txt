@@ -21,9 +21,9 @@ endfunction()
 # What several suites share, compiled once. It also holds GoogleTest's
 # precompiled header, which every suite reuses: parsing the header is up to
 # a third of a small suite's compile time.
-add_library(arbor_test_support STATIC support/process.cpp)
+add_library(arbor_test_support STATIC support/process.cpp support/postgres_server.cpp)
 target_include_directories(arbor_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arbor_test_support PRIVATE GTest::gtest)
+target_link_libraries(arbor_test_support PRIVATE GTest::gtest PUBLIC PkgConfig::LIBPQ)
 target_precompile_headers(arbor_test_support PRIVATE <gtest/gtest.h>)
 
 add_subdirectory(core)

@@ -1,7 +1,8 @@
-// The SQLite store: what is written is read back, games are atomic even
-// when the writer is killed mid-transaction, concurrent writers never see
-// "database is locked", sampling is uniform over the window, and bad files
-// give clear errors without touching stored data.
+// The store, on both backends (a SQLite file; a throwaway PostgreSQL
+// server): what is written is read back, games are atomic even when the
+// writer is killed mid-transaction, concurrent writers never fail, sampling
+// is uniform over the window, a newer schema is refused, and bad files or
+// locations give clear errors without touching stored data.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -13,8 +14,10 @@
 #include <map>
 #include <thread>
 
+#include "selfplay/postgres.h"
 #include "selfplay/sqlite.h"
 #include "selfplay/store.h"
+#include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
 
 namespace arbor::selfplay {
@@ -43,9 +46,64 @@ GameRecord synthetic_game(std::uint64_t seed, const std::string& worker) {
   return g;
 }
 
-TEST(Store, WritesAndReadsBack) {
-  testing::TempDir dir;
-  const std::string path = dir.file("run.sqlite");
+enum class Backend { kSqlite, kPostgres };
+void PrintTo(Backend b, std::ostream* os) {
+  *os << (b == Backend::kSqlite ? "sqlite" : "postgres");
+}
+
+// Each TEST_P runs once a backend, on a new empty store of it.
+class StoreTest : public ::testing::TestWithParam<Backend> {
+ public:
+  std::string fresh() {
+    if (GetParam() == Backend::kPostgres) return testing::postgres_server().new_database();
+    return dir_.file("run" + std::to_string(++files_) + ".sqlite");
+  }
+
+  // Runs `sql` on the store's database without the store, as the tests'
+  // own view of what is stored: `columns` columns of every row, as text.
+  std::vector<std::vector<std::string>> raw(const std::string& location, const std::string& sql,
+                                            int columns) {
+    std::vector<std::vector<std::string>> out;
+    if (GetParam() == Backend::kPostgres) {
+      PgConnection db(location);
+      const PgResult r = db.query(sql);
+      for (int i = 0; i < r.rows(); ++i) {
+        out.emplace_back();
+        for (int c = 0; c < columns; ++c) out.back().push_back(r.text(i, c));
+      }
+      return out;
+    }
+    Database db(location, false);
+    Statement st(db.handle(), sql);
+    while (st.step()) {
+      out.emplace_back();
+      for (int c = 0; c < columns; ++c) out.back().push_back(st.text(c));
+    }
+    return out;
+  }
+
+  // Changes the database without the store (the damage a test does).
+  void raw_exec(const std::string& location, const std::string& sql) {
+    if (GetParam() == Backend::kPostgres) {
+      PgConnection(location).exec(sql);
+    } else {
+      Database(location, false).exec(sql);
+    }
+  }
+
+ private:
+  testing::TempDir dir_;
+  int files_ = 0;
+};
+
+INSTANTIATE_TEST_SUITE_P(Backends, StoreTest,
+                         ::testing::Values(Backend::kSqlite, Backend::kPostgres),
+                         [](const ::testing::TestParamInfo<Backend>& backend) {
+                           return backend.param == Backend::kSqlite ? "Sqlite" : "Postgres";
+                         });
+
+TEST_P(StoreTest, WritesAndReadsBack) {
+  const std::string path = fresh();
   {
     auto store = open_store(path);
     EXPECT_FALSE(store->run().has_value());
@@ -69,9 +127,8 @@ TEST(Store, WritesAndReadsBack) {
   }
 }
 
-TEST(Store, NoResignGamesReadBackNewestFirstWithTheirValues) {
-  testing::TempDir dir;
-  auto store = open_store(dir.file("run.sqlite"));
+TEST_P(StoreTest, NoResignGamesReadBackNewestFirstWithTheirValues) {
+  auto store = open_store(fresh());
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     GameRecord g = synthetic_game(seed, "w0");
     g.no_resign = seed % 2 == 0;
@@ -98,9 +155,8 @@ TEST(Store, NoResignGamesReadBackNewestFirstWithTheirValues) {
   EXPECT_EQ(store->no_resign_traces(100).size(), 3u);
 }
 
-TEST(Store, ModelsTheirTrainingLogsAndGatesReadBack) {
-  testing::TempDir dir;
-  auto store = open_store(dir.file("run.sqlite"));
+TEST_P(StoreTest, ModelsTheirTrainingLogsAndGatesReadBack) {
+  auto store = open_store(fresh());
   const std::int64_t g0 = store->add_model({0, 0, "g0.arbnn", "aa", "initial", true});
   const std::int64_t g1 =
       store->add_model({0, 1, "g1.arbnn", "bb", "", false},
@@ -127,9 +183,8 @@ TEST(Store, ModelsTheirTrainingLogsAndGatesReadBack) {
   EXPECT_EQ(store->models().size(), 2u);
 }
 
-TEST(Store, SamplesAreUniformOverTheNewestWindow) {
-  testing::TempDir dir;
-  auto store = open_store(dir.file("run.sqlite"));
+TEST_P(StoreTest, SamplesAreUniformOverTheNewestWindow) {
+  auto store = open_store(fresh());
   for (std::uint64_t seed = 1; seed <= 30; ++seed) store->add_game(synthetic_game(seed, "w"));
   const std::int64_t total = store->sample_count(), window = 200;
   Rng rng(7);
@@ -148,9 +203,8 @@ TEST(Store, SamplesAreUniformOverTheNewestWindow) {
     EXPECT_LE(s.moves.size(), 44u);
 }
 
-TEST(Store, ConcurrentWritersAndAReaderNeverFail) {
-  testing::TempDir dir;
-  const std::string path = dir.file("run.sqlite");
+TEST_P(StoreTest, ConcurrentWritersAndAReaderNeverFail) {
+  const std::string path = fresh();
   open_store(path)->set_run({"tictactoe", "", ""});
   std::atomic<int> failures{0};
   std::vector<std::thread> threads;
@@ -213,33 +267,40 @@ TEST(Store, ConnectionsOpeningANewFileAtOnceAllSucceed) {
   EXPECT_EQ(failures.load(), 0);
 }
 
-// What a killed writer may leave: whole games only.
-void expect_consistent(const std::string& path, std::int64_t* games_out) {
-  Database db(path, false);
-  Statement check(db.handle(), "PRAGMA integrity_check");
-  ASSERT_TRUE(check.step());
-  EXPECT_EQ(check.text(0), "ok");
-  Statement games(db.handle(),
-                  "SELECT g.id, g.seed, g.samples, count(s.id), count(DISTINCT s.ply) FROM games g "
-                  "LEFT JOIN samples s ON s.game = g.id GROUP BY g.id ORDER BY g.id");
-  std::int64_t n = 0;
-  while (games.step()) {
-    ++n;
-    const GameRecord want = synthetic_game(static_cast<std::uint64_t>(games.integer(1)), "");
-    EXPECT_EQ(games.integer(2), static_cast<std::int64_t>(want.samples.size()));
-    EXPECT_EQ(games.integer(3), games.integer(2)) << "game " << games.integer(0);
-    EXPECT_EQ(games.integer(4), games.integer(2)) << "game " << games.integer(0);
+// What a killed writer may leave: whole games only, ids dense.
+void expect_consistent(StoreTest& t, Backend backend, const std::string& path,
+                       std::int64_t* games_out) {
+  if (backend == Backend::kSqlite) {
+    const auto check = t.raw(path, "PRAGMA integrity_check", 1);
+    ASSERT_EQ(check.size(), 1u);
+    EXPECT_EQ(check[0][0], "ok");
   }
-  Statement orphans(db.handle(),
-                    "SELECT count(*) FROM samples WHERE game NOT IN (SELECT id FROM games)");
-  ASSERT_TRUE(orphans.step());
-  EXPECT_EQ(orphans.integer(0), 0);
+  const auto games = t.raw(path,
+                           "SELECT g.id, g.seed, g.samples, count(s.id), count(DISTINCT s.ply), "
+                           "min(s.id), max(s.id) FROM games g LEFT JOIN samples s ON s.game = g.id "
+                           "GROUP BY g.id ORDER BY g.id",
+                           7);
+  std::int64_t n = 0, next_sample = 1;
+  for (const auto& row : games) {
+    ++n;
+    EXPECT_EQ(std::stoll(row[0]), n) << "game ids are dense";
+    const GameRecord want = synthetic_game(std::stoull(row[1]), "");
+    EXPECT_EQ(std::stoll(row[2]), static_cast<std::int64_t>(want.samples.size()));
+    EXPECT_EQ(row[3], row[2]) << "game " << row[0];
+    EXPECT_EQ(row[4], row[2]) << "game " << row[0];
+    // A game's samples are one run of ids, right after the game before's.
+    EXPECT_EQ(std::stoll(row[5]), next_sample) << "game " << row[0];
+    EXPECT_EQ(std::stoll(row[6]), next_sample + std::stoll(row[2]) - 1) << "game " << row[0];
+    next_sample += std::stoll(row[2]);
+  }
+  const auto orphans =
+      t.raw(path, "SELECT count(*) FROM samples WHERE game NOT IN (SELECT id FROM games)", 1);
+  EXPECT_EQ(orphans[0][0], "0");
   *games_out = n;
 }
 
-TEST(Store, KilledWritersLeaveOnlyWholeGames) {
-  testing::TempDir dir;
-  const std::string path = dir.file("run.sqlite");
+TEST_P(StoreTest, KilledWritersLeaveOnlyWholeGames) {
+  const std::string path = fresh();
   open_store(path)->set_run({"go", "size=9", ""});
   Rng rng(2024);
   std::int64_t before = 0;
@@ -272,7 +333,7 @@ TEST(Store, KilledWritersLeaveOnlyWholeGames) {
     waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFSIGNALED(status)) << "the writer stopped by itself: " << status;
     std::int64_t games = 0;
-    expect_consistent(path, &games);
+    expect_consistent(*this, GetParam(), path, &games);
     EXPECT_GE(games, before);  // nothing committed was lost
     before = games;
   }
@@ -295,22 +356,6 @@ TEST(Store, BadFilesGiveClearErrorsAndLoseNothing) {
 
   const std::string path = dir.file("run.sqlite");
   open_store(path)->add_game(synthetic_game(1, "w"));
-  {  // A newer schema is refused, not misread.
-    Database db(path, false);
-    db.exec("UPDATE meta SET value = '99' WHERE key = 'schema_version'");
-  }
-  try {
-    open_store(path, false);
-    ADD_FAILURE();
-  } catch (const StoreError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 99 is newer"), std::string::npos)
-        << e.what();
-  }
-  {
-    Database db(path, false);
-    db.exec("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +
-            "' WHERE key = 'schema_version'");
-  }
   // A read-only file: reading works, writing is a clear error, the data stays.
   if (geteuid() != 0) {
     std::filesystem::permissions(path, std::filesystem::perms::owner_read);
@@ -321,11 +366,118 @@ TEST(Store, BadFilesGiveClearErrorsAndLoseNothing) {
   EXPECT_EQ(open_store(path, false)->game_count(), 1);
 }
 
+TEST_P(StoreTest, ANewerSchemaIsRefusedAndNothingIsLost) {
+  const std::string path = fresh();
+  open_store(path)->add_game(synthetic_game(1, "w"));
+  raw_exec(path, "UPDATE meta SET value = '99' WHERE key = 'schema_version'");
+  for (const bool read_only : {false, true}) {
+    try {
+      if (read_only) {
+        open_store_read_only(path);
+      } else {
+        open_store(path, false);
+      }
+      ADD_FAILURE() << "opened a store of schema 99";
+    } catch (const StoreError& e) {
+      const std::string want = read_only ? "schema version 99 is not this build's"
+                                         : "schema version 99 is newer than this build knows";
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  }
+  raw_exec(path, "UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +
+                     "' WHERE key = 'schema_version'");
+  EXPECT_EQ(open_store(path, false)->game_count(), 1);
+}
+
+// `arbor report` reads through a store that changes nothing.
+TEST_P(StoreTest, AReadOnlyStoreReadsAndRefusesWrites) {
+  const std::string path = fresh();
+  open_store(path)->add_game(synthetic_game(1, "w"));
+  auto store = open_store_read_only(path);
+  EXPECT_EQ(store->game_count(), 1);
+  EXPECT_THROW(store->add_game(synthetic_game(2, "w")), StoreError);
+  EXPECT_EQ(store->game_count(), 1);
+  EXPECT_EQ(open_store(path, false)->game_count(), 1);
+}
+
+// The trainer draws the same samples from the same games on either
+// backend: a run moved between them goes on as it would have.
+TEST(Store, OneSeedDrawsTheSameSamplesOnBothBackends) {
+  testing::TempDir dir;
+  auto lite = open_store(dir.file("run.sqlite"));
+  auto pg = open_store(testing::postgres_server().new_database());
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    EXPECT_EQ(lite->add_game(synthetic_game(seed, "w")), pg->add_game(synthetic_game(seed, "w")));
+  }
+  for (const std::int64_t window : {std::int64_t{50}, std::int64_t{1} << 20}) {
+    Rng a(99), b(99);
+    const auto x = lite->sample_window(window, 300, a);
+    const auto y = pg->sample_window(window, 300, b);
+    ASSERT_EQ(x.size(), 300u);
+    ASSERT_EQ(y.size(), 300u);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_EQ(x[i].id, y[i].id);
+      EXPECT_EQ(x[i].moves, y[i].moves);
+      EXPECT_EQ(x[i].policy, y[i].policy);
+      EXPECT_EQ(x[i].z, y[i].z);
+    }
+  }
+  EXPECT_EQ(lite->sample_ids(kSelfplaySource, Split::kHeldOut),
+            pg->sample_ids(kSelfplaySource, Split::kHeldOut));
+}
+
+// Workers of a new run open its empty database at the same moment; one
+// creates the schema, the others wait for it.
+TEST(Store, WorkersOpeningANewDatabaseAtOnceAllSucceed) {
+  for (int round = 0; round < 5; ++round) {
+    const std::string location = testing::postgres_server().new_database();
+    std::atomic<int> ready{0}, failures{0};
+    std::vector<std::thread> threads;
+    for (int w = 0; w < 6; ++w)
+      threads.emplace_back([&, w] {
+        ++ready;
+        while (ready.load() < 6) std::this_thread::yield();
+        try {
+          open_store(location)->add_game(synthetic_game(static_cast<std::uint64_t>(w), "w"));
+        } catch (const std::exception& e) {
+          ADD_FAILURE() << "round " << round << ": " << e.what();
+          ++failures;
+        }
+      });
+    for (auto& t : threads) t.join();
+    EXPECT_EQ(failures.load(), 0);
+    EXPECT_EQ(open_store(location)->game_count(), 6) << "round " << round;
+  }
+}
+
+TEST(Store, BadServerLocationsGiveClearErrors) {
+  const auto message = [](const std::string& location) {
+    try {
+      open_store(location);
+    } catch (const StoreError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(opened)");
+  };
+  // A password on the command line would be in ps and the shell history.
+  const std::string with_password = message("postgresql://arbor:secret@localhost/go9");
+  EXPECT_NE(with_password.find("~/.pgpass"), std::string::npos) << with_password;
+  EXPECT_NE(message("mysql://host/db").find("not a store location"), std::string::npos);
+  // No server where the location points.
+  testing::TempDir empty;
+  const std::string nobody_there = message("postgresql:///go9?host=" + empty.path());
+  EXPECT_NE(nobody_there.find("cannot connect to the PostgreSQL server"), std::string::npos)
+      << nobody_there;
+  EXPECT_NE(message("postgresql://[broken").find("postgresql://[broken"), std::string::npos);
+  // A database the server does not have.
+  const std::string missing = message(testing::postgres_server().location("no_such_run"));
+  EXPECT_NE(missing.find("no_such_run"), std::string::npos) << missing;
+}
+
 // Supervised data: games by source, samples split by game into training
 // and held-out sets (every tenth game id held out), models by role.
-TEST(Store, SourcesSplitsAndRoles) {
-  testing::TempDir dir;
-  auto store = open_store(dir.file("run.sqlite"));
+TEST_P(StoreTest, SourcesSplitsAndRoles) {
+  auto store = open_store(fresh());
   std::map<std::int64_t, std::int64_t> samples_of_game;
   for (std::uint64_t seed = 1; seed <= 25; ++seed) {
     GameRecord g = synthetic_game(seed, "w");

@@ -1,0 +1,32 @@
+// What the store backends share: how rows spell moves and times, how the
+// training window is drawn, and the constructors open_store() chooses from.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "selfplay/store.h"
+
+namespace arbor::selfplay::rows {
+
+std::string now_utc();  // ISO 8601, seconds, UTC
+std::string join_moves(const std::vector<int>& moves);
+// Throws StoreError naming `where` on a damaged list.
+std::vector<int> split_moves(const std::string& s, const std::string& where);
+// The game's moves up to `ply`: the position a sample was taken in.
+std::vector<int> moves_before(const std::string& moves, std::int64_t ply, std::int64_t sample,
+                              const std::string& where);
+
+// The ids sample_window() reads, drawn uniformly from [low, top]: one
+// sequence for both backends, so a seed draws the same samples from either.
+std::vector<std::int64_t> window_picks(std::int64_t low, std::int64_t top, int n, Rng& rng);
+
+std::unique_ptr<Store> open_sqlite(const std::string& path, bool create);
+std::unique_ptr<Store> open_sqlite_read_only(const std::string& path);
+std::unique_ptr<Store> open_postgres(const std::string& location);
+std::unique_ptr<Store> open_postgres_read_only(const std::string& location);
+
+}  // namespace arbor::selfplay::rows

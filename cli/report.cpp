@@ -81,8 +81,10 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
                    const S& start) {
   std::filesystem::path dir = c.out;
   if (dir.empty()) {
-    const std::filesystem::path db(c.db);
-    dir = db.parent_path() / (db.stem().string() + "-report");
+    // Beside a SQLite store; in the current directory for a server's.
+    const std::string name = selfplay::store_name(c.db) + "-report";
+    dir = selfplay::is_postgres_location(c.db) ? std::filesystem::current_path() / name
+                                               : std::filesystem::path(c.db).parent_path() / name;
   }
   std::filesystem::create_directories(dir);
   const auto models = store.models();
@@ -91,7 +93,10 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
   const auto best = store.best_model();
 
   std::ostringstream md;
-  md << "# Training run " << std::filesystem::path(c.db).filename().string() << "\n\n";
+  md << "# Training run "
+     << (selfplay::is_postgres_location(c.db) ? c.db
+                                              : std::filesystem::path(c.db).filename().string())
+     << "\n\n";
   md << "Game " << run.game << (run.rules.empty() ? "" : " (" + run.rules + ")") << "; "
      << store.game_count() << " self-play games, " << store.sample_count() << " samples, "
      << models.size() << " generations, best generation "
@@ -142,7 +147,7 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
   std::vector<std::pair<int, nn::LoadedNet>> nets;
   for (std::size_t i : spread(models.size(), c.max_generations)) {
     try {
-      nets.emplace_back(models[i].generation, load_model(models[i], start).net);
+      nets.emplace_back(models[i].generation, load_model(store, models[i], start).net);
     } catch (const nn::NnError& e) {
       md << "Generation " << models[i].generation << " is left out: " << e.what() << "\n\n";
     }
@@ -208,10 +213,10 @@ std::string report(selfplay::Store& store, const selfplay::RunInfo& run, const R
 }  // namespace
 
 std::string write_report(const ReportConfig& c) {
-  if (c.db.empty()) throw ConfigError("db: a store file is required");
-  if (selfplay::is_postgres_location(c.db))
-    throw ConfigError("db: " + c.db + ": arbor report does not read a PostgreSQL store yet");
-  if (!std::filesystem::exists(c.db)) throw selfplay::StoreError(c.db + ": no such store");
+  if (c.db.empty())
+    throw ConfigError("db: a store (a SQLite file or a postgresql:// URI) is required");
+  if (!selfplay::is_postgres_location(c.db) && !std::filesystem::exists(c.db))
+    throw selfplay::StoreError(c.db + ": no such store");
   auto store = selfplay::open_store_read_only(c.db);
   const auto run = store->run();
   if (!run) throw selfplay::StoreError(c.db + ": the store holds no run yet");
@@ -232,7 +237,7 @@ Command add_report_command(CLI::App& parent) {
       parent, "report", "A run's report: losses, gating, strength per generation (Markdown + SVG)");
   auto cfg = std::make_shared<ReportConfig>();
   auto opts = std::make_shared<Options>(*app);
-  opts->add("db", &cfg->db, "The run's SQLite store");
+  opts->add("db", &cfg->db, "The run's store: a SQLite file or a postgresql:// URI");
   opts->add("out", &cfg->out, "Folder of the report (default: <db stem>-report)");
   opts->add("games", &cfg->games, "Games per pairing", 0, 100000);
   opts->add("visits", &cfg->visits, "The nets' visits per move", 1, 1'000'000);

@@ -66,7 +66,9 @@ struct ZeroConfig {
 };
 
 void add_common(Options& o, ZeroConfig& c) {
-  o.add("db", &c.db, "The run's SQLite store (created if missing)");
+  o.add("db", &c.db,
+        "The run's store: a SQLite file (created if missing) or postgresql://user@host/db (a "
+        "database that exists; the PG* variables and ~/.pgpass fill in the rest)");
   add_game_options(o, c.game, ZeroGames{});
   o.add("seed", &c.seed, "Seed (workers use seed, seed + 1, ...)", 0,
         std::numeric_limits<std::int64_t>::max());
@@ -169,7 +171,7 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
     net.init(rng);
     write_model(store, net, nullptr, 0, c.db, start, true, "initial");
   }
-  return load_model(*store.best_model(), start);
+  return load_model(store, *store.best_model(), start);
 }
 
 template <Game S>

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -23,6 +24,7 @@
 #include "games/go/move_features.h"
 #include "nn/net_config.h"
 #include "nn/weight_file.h"
+#include "selfplay/postgres.h"
 #include "selfplay/store.h"
 
 namespace arbor::cli {
@@ -49,19 +51,29 @@ std::string rollout_tag_of(const S& s) {
   return os.str();
 }
 
-// Absolute, so that the paths the store records do not depend on the
-// directory a command was started in.
+// Where a run's nets are written and, on a server's run, where a worker
+// keeps the nets it fetched: beside a SQLite store (runs/go9-models for
+// runs/go9.sqlite), or in the current directory for a server's
+// (go9-models for postgresql://host/go9). Absolute, so that the paths the
+// store records do not depend on the directory a command was started in.
 inline std::string models_dir(const std::string& db) {
-  const std::filesystem::path p = std::filesystem::absolute(db);
-  return (p.parent_path() / (p.stem().string() + "-models")).string();
+  const std::string name = selfplay::store_name(db) + "-models";
+  if (selfplay::is_postgres_location(db)) return (std::filesystem::current_path() / name).string();
+  return (std::filesystem::absolute(db).parent_path() / name).string();
 }
 
-// An exclusive lock on the run (a file beside its nets) for as long as
-// the object lives: what one process checks and then writes, no other
-// process does in between.
+// An exclusive lock on the run for as long as the object lives: what one
+// process checks and then writes, no other process does in between. A file
+// beside a SQLite run's nets; an advisory lock on a server's run, held by a
+// connection of its own (the server drops it if the process dies).
 class RunLock {
  public:
   explicit RunLock(const std::string& db) {
+    if (selfplay::is_postgres_location(db)) {
+      server_ = std::make_unique<selfplay::PgConnection>(db);
+      server_->query("SELECT pg_advisory_lock($1)", {kServerRunLock});
+      return;
+    }
     const std::string dir = models_dir(db);
     std::filesystem::create_directories(dir);
     const std::string path = (std::filesystem::path(dir) / ".lock").string();
@@ -72,28 +84,31 @@ class RunLock {
       throw selfplay::StoreError(path + ": cannot lock the run: " + why);
     }
   }
-  ~RunLock() { ::close(fd_); }
+  ~RunLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
   RunLock(const RunLock&) = delete;
   RunLock& operator=(const RunLock&) = delete;
 
  private:
+  static constexpr std::int64_t kServerRunLock = 0x52756e4c6f636b;  // "RunLock"
   int fd_ = -1;
+  std::unique_ptr<selfplay::PgConnection> server_;
 };
 
-inline std::string file_digest(const std::string& path) {
+inline std::string file_bytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::ostringstream ss;
   ss << f.rdbuf();
-  return sha256_hex(ss.str());
+  return ss.str();
 }
+
+inline std::string file_digest(const std::string& path) { return sha256_hex(file_bytes(path)); }
 
 // The run's store, checked against (or recording) the game and rules.
 inline std::unique_ptr<selfplay::Store> open_run(const std::string& db, const GameChoice& game) {
-  if (db.empty()) throw ConfigError("db: a store file is required");
-  // The commands keep a run's nets in files beside its store: a server's
-  // store needs the nets in the store itself first.
-  if (selfplay::is_postgres_location(db))
-    throw ConfigError("db: " + db + ": the commands do not run on a PostgreSQL store yet");
+  if (db.empty())
+    throw ConfigError("db: a store (a SQLite file or a postgresql:// URI) is required");
   auto store = selfplay::open_store(db);
   const std::string rules = rules_text(game);
   const auto run = store->run();
@@ -134,8 +149,12 @@ selfplay::ModelRow write_model(selfplay::Store& store, const nn::PolicyValueNet<
                 generation);
   const std::string path = (std::filesystem::path(dir) / name).string();
   nn::save_net(path, net, tag_of(start), opt);
-  selfplay::ModelRow row{0, generation, path, file_digest(path), metrics, promoted, role};
-  row.id = store.add_model(row, logs);
+  const std::string bytes = file_bytes(path);
+  selfplay::ModelRow row{0, generation, path, sha256_hex(bytes), metrics, promoted, role};
+  // A server's workers share no file system with the trainer: the net
+  // travels in the store.
+  const bool keep = selfplay::is_postgres_location(store.location());
+  row.id = store.add_model(row, logs, keep ? bytes : std::string());
   return row;
 }
 
@@ -164,17 +183,50 @@ struct LoadedModel {
   nn::LoadedNet net;
 };
 
-// Loads a model row's file, refusing one that changed since it was
+// A model row's net file, here: the recorded path if the file there is
+// the one recorded (the machine that wrote it), else the copy fetched from
+// the store into this machine's models_dir, checked against the recorded
+// SHA-256 before it is kept.
+inline std::string model_file(selfplay::Store& store, const selfplay::ModelRow& row) {
+  const auto recorded = [&](const std::string& path) {
+    return std::filesystem::is_regular_file(path) && file_digest(path) == row.sha256;
+  };
+  if (recorded(row.path)) return row.path;
+  const std::string name = std::filesystem::path(row.path).filename().string();
+  const std::string cached = (std::filesystem::path(models_dir(store.location())) / name).string();
+  if (cached != row.path && recorded(cached)) return cached;
+  const std::optional<std::string> bytes = store.model_weights(row.id);
+  if (!bytes)
+    throw nn::NnError(row.path + ": " +
+                      (std::filesystem::exists(row.path)
+                           ? "the file differs from the one recorded for generation " +
+                                 std::to_string(row.generation) + " (sha256 mismatch)"
+                           : "no such file, and the store keeps no copy of generation " +
+                                 std::to_string(row.generation)));
+  if (sha256_hex(*bytes) != row.sha256)
+    throw nn::NnError(store.location() + ": the net stored for generation " +
+                      std::to_string(row.generation) +
+                      " is damaged (its sha256 differs from the one recorded)");
+  // Written aside and renamed: a reader never sees half a file.
+  std::filesystem::create_directories(models_dir(store.location()));
+  const std::string part = cached + ".part" + std::to_string(::getpid());
+  {
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    out.write(bytes->data(), static_cast<std::streamsize>(bytes->size()));
+    if (!out.flush()) throw nn::NnError(part + ": cannot write the net fetched from the store");
+  }
+  std::filesystem::rename(part, cached);
+  return cached;
+}
+
+// Loads a model row's net, refusing one that changed since it was
 // recorded, is damaged, or is for another game.
 template <Game S>
-LoadedModel load_model(const selfplay::ModelRow& row, const S& start) {
-  if (file_digest(row.path) != row.sha256)
-    throw nn::NnError(row.path + ": the file differs from the one recorded for generation " +
-                      std::to_string(row.generation) + " (sha256 mismatch)");
-  nn::LoadedNet net = nn::load_net(row.path);
+LoadedModel load_model(selfplay::Store& store, const selfplay::ModelRow& row, const S& start) {
+  const std::string path = model_file(store, row);
+  nn::LoadedNet net = nn::load_net(path);
   const PlaneShape p = start.plane_shape();
-  nn::check_compatible(net, row.path, p.planes, p.height, p.width, start.num_actions(),
-                       tag_of(start));
+  nn::check_compatible(net, path, p.planes, p.height, p.width, start.num_actions(), tag_of(start));
   return {row, std::move(net)};
 }
 
@@ -188,7 +240,7 @@ std::optional<LoadedModel> newest_usable(selfplay::Store& store, const S& start,
   for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
     if (promoted_only && !it->promoted) continue;
     try {
-      return load_model(*it, start);
+      return load_model(store, *it, start);
     } catch (const nn::NnError& e) {
       std::fprintf(stderr, "arbor: warning: generation %d is unusable: %s\n", it->generation,
                    e.what());

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -35,7 +36,31 @@ bool has_password(const std::string& location) {
   return found;
 }
 
+std::string option_of(const std::string& location, const char* keyword) {
+  char* error = nullptr;
+  PQconninfoOption* options = PQconninfoParse(location.c_str(), &error);
+  if (options == nullptr) {
+    PQfreemem(error);
+    return "";
+  }
+  std::string value;
+  for (PQconninfoOption* o = options; o->keyword != nullptr; ++o)
+    if (std::strcmp(o->keyword, keyword) == 0 && o->val != nullptr) value = o->val;
+  PQconninfoFree(options);
+  return value;
+}
+
 }  // namespace
+
+std::string pg_database_name(const std::string& location) {
+  for (const std::string& name :
+       {option_of(location, "dbname"),
+        std::string(getenv("PGDATABASE") ? getenv("PGDATABASE") : ""), option_of(location, "user"),
+        std::string(getenv("PGUSER") ? getenv("PGUSER") : "")})
+    if (!name.empty()) return name;
+  const char* user = getenv("USER");
+  return user && *user ? user : "arbor";
+}
 
 PgParam::PgParam(double v) {
   char buf[32];
@@ -117,7 +142,7 @@ PgResult PgConnection::query(const std::string& sql, const std::vector<PgParam>&
   std::vector<const char*> values;
   std::vector<int> lengths, formats;
   for (const PgParam& p : params) {
-    values.push_back(p.value.data());
+    values.push_back(p.is_null ? nullptr : p.value.data());
     lengths.push_back(static_cast<int>(p.value.size()));
     formats.push_back(p.binary ? 1 : 0);
   }

@@ -20,18 +20,28 @@ namespace arbor::selfplay {
 struct PgParam {
   std::string value;
   bool binary = false;
+  bool is_null = false;
 
   PgParam(std::int64_t v) : value(std::to_string(v)) {}
   PgParam(int v) : value(std::to_string(v)) {}
   PgParam(double v);  // the shortest text that reads back exactly
   PgParam(std::string v) : value(std::move(v)) {}
   PgParam(const char* v) : value(v) {}
+  static PgParam null() {
+    PgParam p("");
+    p.is_null = true;
+    return p;
+  }
   static PgParam bytes(std::string v) {
     PgParam p(std::move(v));
     p.binary = true;
     return p;
   }
 };
+
+// The database a location names (its dbname, else PGDATABASE's, else the
+// user's name, as libpq chooses).
+std::string pg_database_name(const std::string& location);
 
 // A query's rows, read as text.
 class PgResult {

@@ -61,6 +61,9 @@ const char* const kSchema[] = {
        ALTER TABLE models ADD CONSTRAINT models_role_generation UNIQUE (role, generation);)",
     // version 3: which self-play games were played out without resigning.
     R"(ALTER TABLE games ADD COLUMN no_resign INTEGER NOT NULL DEFAULT 0;)",
+    // version 4: a model's net file itself: workers on other machines fetch
+    // the nets from here.
+    R"(ALTER TABLE models ADD COLUMN weights BYTEA;)",
 };
 static_assert(std::size(kSchema) == kSchemaVersion);
 
@@ -92,6 +95,8 @@ class PostgresStore final : public Store {
                        std::to_string(version) + " is not this build's (" +
                        std::to_string(kSchemaVersion) + "); open it once where it can be written");
   }
+
+  const std::string& location() const override { return db_.location(); }
 
   std::optional<RunInfo> run() override {
     std::lock_guard lock(mutex_);
@@ -244,15 +249,17 @@ class PostgresStore final : public Store {
     });
   }
 
-  std::int64_t add_model(const ModelRow& m, const std::vector<TrainingLog>& logs) override {
+  std::int64_t add_model(const ModelRow& m, const std::vector<TrainingLog>& logs,
+                         const std::string& weights) override {
     std::lock_guard lock(mutex_);
     std::int64_t id = 0;
     db_.write([&] {
       const std::string when = now_utc();
       id = db_.query(
-                  "INSERT INTO models (generation, path, sha256, created, metrics, promoted, role) "
-                  "VALUES ($1, $2, $3, $4, $5, $6, $7) RETURNING id",
-                  {m.generation, m.path, m.sha256, when, m.metrics, m.promoted ? 1 : 0, m.role})
+                  "INSERT INTO models (generation, path, sha256, created, metrics, promoted, role, "
+                  "weights) VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
+                  {m.generation, m.path, m.sha256, when, m.metrics, m.promoted ? 1 : 0, m.role,
+                   weights.empty() ? PgParam::null() : PgParam::bytes(weights)})
                .integer(0, 0);
       for (const TrainingLog& l : logs)
         db_.query(
@@ -281,6 +288,14 @@ class PostgresStore final : public Store {
     std::vector<ModelRow> out;
     for (int i = 0; i < r.rows(); ++i) out.push_back(model_of(r, i));
     return out;
+  }
+
+  std::optional<std::string> model_weights(std::int64_t model) override {
+    std::lock_guard lock(mutex_);
+    const PgResult r =
+        db_.query("SELECT weights FROM models WHERE id = $1 AND weights IS NOT NULL", {model});
+    if (r.rows() == 0) return std::nullopt;
+    return r.bytes(0, 0);
   }
 
   std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }

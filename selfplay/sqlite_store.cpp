@@ -50,7 +50,10 @@ const char* const kSchema[] = {
     // version 3: which self-play games were played out without resigning
     // (the resign threshold is calibrated on them).
     R"(ALTER TABLE games ADD COLUMN no_resign INTEGER NOT NULL DEFAULT 0;)",
+    // version 4: a model's net file itself, where the store keeps it.
+    R"(ALTER TABLE models ADD COLUMN weights BLOB;)",
 };
+static_assert(std::size(kSchema) == kSchemaVersion);
 
 class SqliteStore final : public Store {
  public:
@@ -67,6 +70,8 @@ class SqliteStore final : public Store {
                        std::to_string(version) + " is not this build's (" +
                        std::to_string(kSchemaVersion) + "); open it once where it can be written");
   }
+
+  const std::string& location() const override { return db_.path(); }
 
   std::optional<RunInfo> run() override {
     std::lock_guard lock(mutex_);
@@ -226,22 +231,28 @@ class SqliteStore final : public Store {
     });
   }
 
-  std::int64_t add_model(const ModelRow& m, const std::vector<TrainingLog>& logs) override {
+  std::int64_t add_model(const ModelRow& m, const std::vector<TrainingLog>& logs,
+                         const std::string& weights) override {
     std::lock_guard lock(mutex_);
     std::int64_t id = 0;
     db_.write([&] {
       const std::string when = now_utc();
       Statement st(db_.handle(),
                    "INSERT INTO models (generation, path, sha256, created, metrics, promoted, "
-                   "role) VALUES (?, ?, ?, ?, ?, ?, ?)");
+                   "role, weights) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
       st.bind(1, static_cast<std::int64_t>(m.generation))
           .bind(2, m.path)
           .bind(3, m.sha256)
           .bind(4, when)
           .bind(5, m.metrics)
           .bind(6, static_cast<std::int64_t>(m.promoted))
-          .bind(7, m.role)
-          .step();
+          .bind(7, m.role);
+      if (weights.empty()) {
+        st.bind_null(8);
+      } else {
+        st.bind_blob(8, weights);
+      }
+      st.step();
       id = sqlite3_last_insert_rowid(db_.handle());
       Statement log(db_.handle(),
                     "INSERT INTO training (model, step, policy_loss, value_loss, l2, lr, created) "
@@ -273,6 +284,14 @@ class SqliteStore final : public Store {
     st.bind(1, role);
     while (st.step()) out.push_back(model_of(st));
     return out;
+  }
+
+  std::optional<std::string> model_weights(std::int64_t model) override {
+    std::lock_guard lock(mutex_);
+    Statement st(db_.handle(), "SELECT weights FROM models WHERE id = ? AND weights IS NOT NULL");
+    st.bind(1, model);
+    if (!st.step()) return std::nullopt;
+    return st.blob(0);
   }
 
   std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }

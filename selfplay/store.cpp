@@ -1,7 +1,9 @@
 #include <bit>
 #include <ctime>
+#include <filesystem>
 #include <sstream>
 
+#include "selfplay/postgres.h"
 #include "selfplay/store.h"
 #include "selfplay/store_rows.h"
 
@@ -88,6 +90,11 @@ std::vector<std::pair<int, float>> decode_policy(const std::string& blob) {
 
 bool is_postgres_location(const std::string& location) {
   return location.starts_with("postgresql://") || location.starts_with("postgres://");
+}
+
+std::string store_name(const std::string& location) {
+  if (is_postgres_location(location)) return pg_database_name(location);
+  return std::filesystem::path(location).stem().string();
 }
 
 namespace {

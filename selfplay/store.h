@@ -20,7 +20,7 @@
 
 namespace arbor::selfplay {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // Where a game came from: Zero self-play, an expert engine (AlphaGo's
 // supervised data), an imported SGF collection, or another pipeline's
@@ -104,6 +104,9 @@ class Store {
  public:
   virtual ~Store() = default;
 
+  // Where the store is, as it was opened (a file path or a postgresql:// URI).
+  virtual const std::string& location() const = 0;
+
   // The run's identity: written once, then checked on every open.
   virtual std::optional<RunInfo> run() = 0;
   virtual void set_run(const RunInfo& run) = 0;
@@ -126,15 +129,22 @@ class Store {
   virtual std::vector<ResignTrace> no_resign_traces(int limit) = 0;
 
   // A new generation and the training log that produced it, in one
-  // transaction: a trainer killed before the commit leaves neither.
-  virtual std::int64_t add_model(const ModelRow& model,
-                                 const std::vector<TrainingLog>& logs = {}) = 0;
+  // transaction: a trainer killed before the commit leaves neither. With
+  // `weights` (the net file's bytes) the store keeps the net itself, as a
+  // server's store does: its workers share no file system with the trainer.
+  virtual std::int64_t add_model(const ModelRow& model, const std::vector<TrainingLog>& logs,
+                                 const std::string& weights) = 0;
+  std::int64_t add_model(const ModelRow& model, const std::vector<TrainingLog>& logs = {}) {
+    return add_model(model, logs, {});
+  }
   // The Zero loop's generations (role "zero").
   virtual std::optional<ModelRow> latest_model() = 0;
   virtual std::optional<ModelRow> best_model() = 0;
   virtual std::vector<ModelRow> models() = 0;
   // Any role's, by generation.
   virtual std::vector<ModelRow> models(const std::string& role) = 0;
+  // The bytes of a model's net file if the store keeps them.
+  virtual std::optional<std::string> model_weights(std::int64_t model) = 0;
   virtual std::vector<TrainingLog> training_logs() = 0;  // the Zero loop's, in step order
   virtual std::vector<TrainingLog> training_logs(const std::string& role) = 0;
   virtual void add_gate_result(const GateResult& gate) = 0;  // promotes the candidate if so
@@ -153,6 +163,9 @@ std::unique_ptr<Store> open_store(const std::string& location, bool create = tru
 // this build's, since it cannot be migrated.
 std::unique_ptr<Store> open_store_read_only(const std::string& location);
 bool is_postgres_location(const std::string& location);
+// A short name for the run a location holds: the file's stem ("run" for
+// runs/run.sqlite), the database's name on a server.
+std::string store_name(const std::string& location);
 
 // Sparse policies as blobs: u16 action, f32 probability, little-endian.
 std::string encode_policy(const std::vector<std::pair<int, float>>& policy);

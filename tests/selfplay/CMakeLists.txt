@@ -1,6 +1,6 @@
 arbor_test(selfplay_store_test store_test.cpp trainer_test.cpp resign_test.cpp)
 target_link_libraries(selfplay_store_test PRIVATE arbor_selfplay arbor_games arbor_engine)
-arbor_test(selfplay_loop_test SLOW loop_test.cpp)
+arbor_test(selfplay_loop_test SLOW loop_test.cpp fleet_test.cpp)
 target_link_libraries(selfplay_loop_test PRIVATE arbor_selfplay arbor_games)
 target_compile_definitions(selfplay_loop_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>")
 add_dependencies(selfplay_loop_test arbor)

@@ -1,0 +1,118 @@
+// A run on a PostgreSQL server, as a fleet uses it: the trainer's loop on
+// one machine, self-play workers on others that share no file system with
+// it (each started in a directory of its own, with the trainer's net files
+// out of reach), the nets fetched from the store and checked, a damaged
+// net in the store passed over for the last good one.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <memory>
+
+#include "core/sha256.h"
+#include "nn/weight_file.h"
+#include "selfplay/postgres.h"
+#include "selfplay/store.h"
+#include "tests/support/postgres_server.h"
+#include "tests/support/process.h"
+
+namespace arbor::selfplay {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// `arbor args...` started in `dir`, as on a machine of its own.
+testing::ProcessResult arbor_in(const std::string& dir, const std::vector<std::string>& args) {
+  std::string line = "cd '" + dir + "' && exec '" + ARBOR_BINARY + "'";
+  for (const std::string& a : args) line += " '" + a + "'";
+  return testing::run_process({"/bin/bash", "-c", line});
+}
+
+TEST(Fleet, TheTrainerPublishesNetsThroughTheStoreAndWorkersElsewhereFetchThem) {
+  const std::string db = testing::postgres_server().new_database();
+  testing::TempDir trainer, worker, third;
+  const auto loop = arbor_in(
+      trainer.path(),
+      {"loop", "--db",     db,   "--game",       "tictactoe", "--iterations",   "2",  "--games",
+       "6",    "--visits", "16", "--steps",      "10",        "--batch",        "32", "--threads",
+       "1",    "--seed",   "5",  "--gate-games", "0",         "--report-games", "0"});
+  ASSERT_EQ(loop.exit_code, 0) << loop.err;
+  auto store = open_store(db);
+  const auto models = store->models();
+  ASSERT_EQ(models.size(), 3u) << loop.out;
+  for (const ModelRow& m : models) {
+    // Each generation's file beside the trainer, and the same bytes in the
+    // store.
+    EXPECT_EQ(m.path.rfind(trainer.path(), 0), 0u) << m.path;
+    const auto bytes = store->model_weights(m.id);
+    ASSERT_TRUE(bytes.has_value()) << m.generation;
+    EXPECT_EQ(sha256_hex(*bytes), m.sha256);
+    EXPECT_EQ(*bytes, read_file(m.path));
+  }
+  EXPECT_EQ(store->game_count(), 12);
+
+  // A worker elsewhere: the trainer's files are out of its reach.
+  const std::string moved = trainer.path() + "-away";
+  std::filesystem::rename(trainer.path(), moved);
+  const auto play = arbor_in(worker.path(), {"selfplay", "--db", db, "--game", "tictactoe",
+                                             "--games", "3", "--visits", "16", "--seed", "9"});
+  std::filesystem::rename(moved, trainer.path());
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  EXPECT_NE(play.out.find("generation 2"), std::string::npos) << play.out;
+  EXPECT_EQ(store->game_count(), 15);
+  const std::string name = store_name(db);
+  const std::string fetched = worker.file(name + "-models/gen-0002.arbnn");
+  ASSERT_TRUE(std::filesystem::exists(fetched));
+  EXPECT_EQ(sha256_hex(read_file(fetched)), models[2].sha256);
+  EXPECT_NO_THROW(nn::load_net(fetched));
+  // Only the net it plays is fetched.
+  EXPECT_FALSE(std::filesystem::exists(worker.file(name + "-models/gen-0001.arbnn")));
+
+  // The newest net damaged in the store (its file away too): the worker
+  // says so and plays the generation before it.
+  PgConnection(db).query("UPDATE models SET weights = $1 WHERE generation = 2",
+                         {PgParam::bytes("not a net at all")});
+  std::filesystem::rename(trainer.path(), moved);
+  const auto fallback = arbor_in(third.path(), {"selfplay", "--db", db, "--game", "tictactoe",
+                                                "--games", "2", "--visits", "16", "--seed", "11"});
+  std::filesystem::rename(moved, trainer.path());
+  ASSERT_EQ(fallback.exit_code, 0) << fallback.err;
+  EXPECT_NE(fallback.err.find("generation 2 is unusable"), std::string::npos) << fallback.err;
+  EXPECT_NE(fallback.err.find("damaged"), std::string::npos) << fallback.err;
+  EXPECT_NE(fallback.out.find("generation 1"), std::string::npos) << fallback.out;
+  EXPECT_FALSE(std::filesystem::exists(third.file(name + "-models/gen-0002.arbnn")));
+  EXPECT_EQ(store->game_count(), 17);
+
+  // The report reads the server's store, into the current directory.
+  const auto report = arbor_in(third.path(), {"report", "--db", db, "--games", "0"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string page = read_file(third.file(name + "-report/report.md"));
+  EXPECT_NE(page.find("17 self-play games"), std::string::npos) << page;
+}
+
+TEST(Fleet, WorkersStartingANewServerRunAtOnceShareOneGenerationZero) {
+  const std::string db = testing::postgres_server().new_database();
+  std::vector<std::unique_ptr<testing::TempDir>> dirs;
+  std::vector<std::future<testing::ProcessResult>> workers;
+  for (int w = 0; w < 3; ++w) {
+    dirs.push_back(std::make_unique<testing::TempDir>());
+    workers.push_back(std::async(std::launch::async, [&db, w, dir = dirs.back()->path()] {
+      return arbor_in(dir,
+                      {"selfplay", "--db", db, "--games", "1", "--seed", std::to_string(w + 1)});
+    }));
+  }
+  for (auto& w : workers) {
+    const auto r = w.get();
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  auto store = open_store(db);
+  EXPECT_EQ(store->models().size(), 1u);
+  EXPECT_EQ(store->game_count(), 3);
+}
+
+}  // namespace
+}  // namespace arbor::selfplay

@@ -3,6 +3,7 @@
 //   arbor train    --db run.sqlite --steps S --batch B --window W
 //   arbor gate     --db run.sqlite --games N --visits V --threshold 0.55
 //   arbor loop     --db run.sqlite --game G --iterations K
+//   arbor selfplay --db postgresql://host/run --follow --worker NAME   (a fleet worker)
 // Each reads what it needs from the store, so any of them can be stopped
 // and started again: the run carries on from what was committed.
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "cli/command.h"
 #include "cli/game_choice.h"
@@ -38,6 +40,8 @@ struct ZeroConfig {
   std::int64_t seed = 1;
   // self-play
   int games = 20;
+  bool follow = false;              // a fleet worker: rounds of `games` until stopped
+  std::string worker = "selfplay";  // the games' worker name
   int threads = 2;
   int visits = 100;
   int temperature_moves = 8;
@@ -216,15 +220,18 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
     }
   }
   // Seeds continue from the games already stored, so a restarted worker
-  // plays new games rather than repeating old ones.
+  // plays new games rather than repeating old ones; a named worker's own
+  // seeds differ from another's that reads the same count.
+  const std::uint64_t named =
+      c.worker == "selfplay" ? 0 : std::hash<std::string>{}(c.worker) & 0xFFFF'FFFF'0000'0000ULL;
   const auto seed = static_cast<std::uint64_t>(c.seed) * 1'000'003 +
-                    static_cast<std::uint64_t>(store.game_count());
+                    static_cast<std::uint64_t>(store.game_count()) + named;
   const selfplay::WorkerReport r = selfplay::run_selfplay(
       start, sc,
       [&] {
         return NetEval<S>(queues[static_cast<std::size_t>(next_queue++ % nets)], true, cache);
       },
-      store, model.row.id, c.games, c.threads, seed, "selfplay",
+      store, model.row.id, c.games, c.threads, seed, c.worker,
       [tty = isatty(STDERR_FILENO) != 0](const selfplay::WorkerReport& p) {
         // A live line on a terminal; nothing in a log file.
         if (tty)
@@ -352,12 +359,44 @@ int loop(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   return 0;
 }
 
+// `arbor selfplay --follow`: a fleet worker, until it is stopped (any
+// signal: only whole games are ever stored). Rounds of --games games, each
+// with the newest promoted generation, so that a new net is played from
+// the next round on. A store that fails (a server restarting, the network)
+// is reported, and the worker opens it again after a back-off of 1, 2, 4 ...
+// 60 s; games that were reported stored stay stored.
+template <Game S>
+int follow(const ZeroConfig& c, const S& start) {
+  for (int failures = 0;;) {
+    try {
+      auto store = open_run(c.db, c.game);
+      for (;;) {
+        selfplay_phase(*store, c, start);
+        std::fflush(stdout);
+        failures = 0;
+      }
+    } catch (const selfplay::StoreError& e) {
+      const int wait = std::min(60, 1 << std::min(failures++, 6));
+      std::fprintf(stderr, "arbor selfplay: store error: %s; trying again in %d s\n", e.what(),
+                   wait);
+      std::this_thread::sleep_for(std::chrono::seconds(wait));
+    }
+  }
+}
+
 Command make(CLI::App& parent, const char* name, const char* help, int phases) {
   CLI::App* app = add_subcommand(parent, name, help);
   auto cfg = std::make_shared<ZeroConfig>();
   auto opts = std::make_shared<Options>(*app);
   add_common(*opts, *cfg);
   if (phases & 1) add_selfplay(*opts, *cfg);
+  if (phases == 1) {
+    opts->add("follow", &cfg->follow,
+              "Play until stopped, in rounds of --games games, each with the newest promoted "
+              "net (a fleet worker); store errors are retried");
+    opts->add("worker", &cfg->worker,
+              "The worker's name, stored with its games (each machine of a fleet its own)");
+  }
   if (phases & 2) add_train(*opts, *cfg);
   if (phases & 4) add_gate(*opts, *cfg, (phases & 1) == 0);
   if (phases == 7) {
@@ -371,6 +410,9 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
             opts->resolve();
             if (opts->print_config_if_requested()) return 0;
             return run_reporting_errors(name_of(*app), [&] {
+              if (cfg->follow)
+                return with_game<ZeroGames>(cfg->game,
+                                            [&](const auto& start) { return follow(*cfg, start); });
               auto store = open_run(*cfg);
               return with_game<ZeroGames>(cfg->game, [&](const auto& start) {
                 if (phases == 1) return selfplay_phase(*store, *cfg, start);

@@ -15,9 +15,12 @@ namespace {
 std::string one_line(const char* message) {
   std::string s = message ? message : "";
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  for (char& c : s)
-    if (c == '\n') c = ' ';
-  return s;
+  std::string out;
+  for (const char c : s) {
+    const char d = c == '\n' || c == '\t' ? ' ' : c;
+    if (d != ' ' || (!out.empty() && out.back() != ' ')) out += d;
+  }
+  return out;
 }
 
 bool has_password(const std::string& location) {

@@ -2,13 +2,19 @@
 // one machine, self-play workers on others that share no file system with
 // it (each started in a directory of its own, with the trainer's net files
 // out of reach), the nets fetched from the store and checked, a damaged
-// net in the store passed over for the last good one.
+// net in the store passed over for the last good one, a following worker
+// that switches to each new net and rides out a server restart.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <future>
 #include <memory>
+#include <thread>
 
 #include "core/sha256.h"
 #include "nn/weight_file.h"
@@ -112,6 +118,86 @@ TEST(Fleet, WorkersStartingANewServerRunAtOnceShareOneGenerationZero) {
   auto store = open_store(db);
   EXPECT_EQ(store->models().size(), 1u);
   EXPECT_EQ(store->game_count(), 3);
+}
+
+// `arbor args...` in `dir`, in the background, its output in dir/out and
+// dir/err.
+pid_t start_in(const std::string& dir, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    const int out = open("out", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open("err", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, 1);
+    dup2(err, 2);
+    std::vector<char*> argv{const_cast<char*>(ARBOR_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(ARBOR_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits (up to a minute) until `done()`.
+template <class F>
+bool eventually(F&& done) {
+  for (int i = 0; i < 600; ++i) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+TEST(Fleet, AFollowingWorkerPlaysEachNewNetAndRidesOutAServerRestart) {
+  const std::string db = testing::postgres_server().new_database();
+  testing::TempDir trainer, worker;
+  const std::vector<std::string> game{"--game", "tictactoe", "--seed", "3"};
+  auto args = [&](std::vector<std::string> a) {
+    a.insert(a.end(), game.begin(), game.end());
+    return a;
+  };
+  const pid_t pid =
+      start_in(worker.path(), args({"selfplay", "--db", db, "--follow", "--games", "2", "--threads",
+                                    "1", "--visits", "8", "--worker", "w1"}));
+  auto store = open_store(db);
+  ASSERT_TRUE(eventually([&] { return store->game_count() >= 4; }));
+  // A new generation: the worker plays it from its next round on.
+  const auto train =
+      arbor_in(trainer.path(), args({"train", "--db", db, "--steps", "5", "--batch", "16"}));
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  const auto gate = arbor_in(trainer.path(), args({"gate", "--db", db, "--gate-games", "0"}));
+  ASSERT_EQ(gate.exit_code, 0) << gate.err;
+  const std::int64_t generation1 = store->best_model()->id;
+  ASSERT_EQ(store->best_model()->generation, 1);
+  const auto games_of = [&](std::int64_t model) {
+    return PgConnection(db)
+        .query("SELECT count(*) FROM games WHERE model = $1 AND worker = 'w1'", {model})
+        .integer(0, 0);
+  };
+  EXPECT_TRUE(eventually([&] { return games_of(generation1) >= 2; }));
+
+  // The server goes away and comes back: the worker says so, waits, and
+  // goes on; nothing stored before is lost.
+  store.reset();
+  testing::postgres_server().stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  testing::postgres_server().start();
+  store = open_store(db);
+  const std::int64_t before = store->game_count();
+  EXPECT_TRUE(eventually([&] { return store->game_count() >= before + 4; }));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string err = read_file(worker.file("err"));
+  EXPECT_NE(err.find("store error"), std::string::npos) << err;
+  EXPECT_NE(err.find("trying again"), std::string::npos) << err;
+  // Every game whole, and ids dense.
+  const auto check = PgConnection(db).query(
+      "SELECT count(*), coalesce(max(id), 0), coalesce(sum(samples), 0), (SELECT count(*) FROM "
+      "samples) FROM games");
+  EXPECT_EQ(check.integer(0, 0), check.integer(0, 1));
+  EXPECT_EQ(check.integer(0, 2), check.integer(0, 3));
 }
 
 }  // namespace

@@ -15,3 +15,10 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(arbor_nn_threads_bench PRIVATE arbor_core Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads)
   target_compile_definitions(arbor_nn_threads_bench PRIVATE ARBOR_NN_EIGEN_GEMM)
 endif()
+
+# The store's write rate on both backends (its PostgreSQL server is the
+# tests' throwaway one, so it is built with the tests).
+if(TARGET arbor_test_support)
+  add_executable(arbor_store_bench store_bench.cpp)
+  target_link_libraries(arbor_store_bench PRIVATE arbor_selfplay arbor_test_support)
+endif()

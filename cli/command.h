@@ -28,6 +28,7 @@ Command add_selfplay_command(CLI::App& parent);
 Command add_train_command(CLI::App& parent);
 Command add_gate_command(CLI::App& parent);
 Command add_loop_command(CLI::App& parent);
+Command add_store_command(CLI::App& parent);
 Command add_expert_games_command(CLI::App& parent);
 Command add_import_sgf_command(CLI::App& parent);
 Command add_sl_train_command(CLI::App& parent);

@@ -192,6 +192,46 @@ class PostgresStore final : public Store {
     });
   }
 
+  std::vector<std::pair<std::int64_t, GameRecord>> games_after(std::int64_t after,
+                                                               int limit) override {
+    std::lock_guard lock(mutex_);
+    return db_.snapshot([&] {
+      std::vector<std::pair<std::int64_t, GameRecord>> out;
+      const PgResult games = db_.query(
+          "SELECT id, model, seed, worker, result, moves, seconds, source, no_resign FROM games "
+          "WHERE id > $1 ORDER BY id LIMIT $2",
+          {after, limit});
+      for (int r = 0; r < games.rows(); ++r) {
+        GameRecord g;
+        g.model = games.integer(r, 1);
+        g.seed = static_cast<std::uint64_t>(games.integer(r, 2));
+        g.worker = games.text(r, 3);
+        g.result = static_cast<float>(games.real(r, 4));
+        g.moves = rows::split_moves(games.text(r, 5), db_.location());
+        g.seconds = games.real(r, 6);
+        g.source = games.text(r, 7);
+        g.no_resign = games.integer(r, 8) != 0;
+        out.emplace_back(games.integer(r, 0), std::move(g));
+      }
+      if (out.empty()) return out;
+      const PgResult samples = db_.query(
+          "SELECT game, ply, policy, z, to_move, root_value FROM samples WHERE game >= $1 AND "
+          "game <= $2 ORDER BY game, id",
+          {out.front().first, out.back().first});
+      std::size_t i = 0;
+      for (int r = 0; r < samples.rows(); ++r) {
+        const std::int64_t game = samples.integer(r, 0);
+        while (i < out.size() && out[i].first < game) ++i;
+        if (i == out.size() || out[i].first != game) continue;
+        out[i].second.samples.push_back(
+            {static_cast<int>(samples.integer(r, 1)), decode_policy(samples.bytes(r, 2)),
+             static_cast<float>(samples.real(r, 3)), static_cast<int>(samples.integer(r, 4)),
+             static_cast<float>(samples.real(r, 5))});
+      }
+      return out;
+    });
+  }
+
   bool has_game(const std::string& source, const std::vector<int>& moves) override {
     std::lock_guard lock(mutex_);
     return db_.query("SELECT 1 FROM games WHERE source = $1 AND moves = $2 LIMIT 1",
@@ -296,6 +336,15 @@ class PostgresStore final : public Store {
         db_.query("SELECT weights FROM models WHERE id = $1 AND weights IS NOT NULL", {model});
     if (r.rows() == 0) return std::nullopt;
     return r.bytes(0, 0);
+  }
+
+  std::vector<ModelRow> all_models() override {
+    std::lock_guard lock(mutex_);
+    const PgResult r = db_.query(
+        "SELECT id, generation, path, sha256, metrics, promoted, role FROM models ORDER BY id");
+    std::vector<ModelRow> out;
+    for (int i = 0; i < r.rows(); ++i) out.push_back(model_of(r, i));
+    return out;
   }
 
   std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }

@@ -169,6 +169,45 @@ class SqliteStore final : public Store {
     return out;
   }
 
+  std::vector<std::pair<std::int64_t, GameRecord>> games_after(std::int64_t after,
+                                                               int limit) override {
+    std::lock_guard lock(mutex_);
+    return snapshot([&] {
+      std::vector<std::pair<std::int64_t, GameRecord>> out;
+      Statement games(db_.handle(),
+                      "SELECT id, model, seed, worker, result, moves, seconds, source, no_resign "
+                      "FROM games WHERE id > ? ORDER BY id LIMIT ?");
+      games.bind(1, after).bind(2, static_cast<std::int64_t>(limit));
+      while (games.step()) {
+        GameRecord g;
+        g.model = games.integer(1);
+        g.seed = static_cast<std::uint64_t>(games.integer(2));
+        g.worker = games.text(3);
+        g.result = static_cast<float>(games.real(4));
+        g.moves = rows::split_moves(games.text(5), db_.path());
+        g.seconds = games.real(6);
+        g.source = games.text(7);
+        g.no_resign = games.integer(8) != 0;
+        out.emplace_back(games.integer(0), std::move(g));
+      }
+      if (out.empty()) return out;
+      Statement samples(db_.handle(),
+                        "SELECT game, ply, policy, z, to_move, root_value FROM samples WHERE game "
+                        ">= ? AND game <= ? ORDER BY game, id");
+      samples.bind(1, out.front().first).bind(2, out.back().first);
+      std::size_t i = 0;
+      while (samples.step()) {
+        while (i < out.size() && out[i].first < samples.integer(0)) ++i;
+        if (i == out.size() || out[i].first != samples.integer(0)) continue;
+        out[i].second.samples.push_back(
+            {static_cast<int>(samples.integer(1)), decode_policy(samples.blob(2)),
+             static_cast<float>(samples.real(3)), static_cast<int>(samples.integer(4)),
+             static_cast<float>(samples.real(5))});
+      }
+      return out;
+    });
+  }
+
   bool has_game(const std::string& source, const std::vector<int>& moves) override {
     std::lock_guard lock(mutex_);
     Statement st(db_.handle(), "SELECT 1 FROM games WHERE source = ? AND moves = ? LIMIT 1");
@@ -292,6 +331,16 @@ class SqliteStore final : public Store {
     st.bind(1, model);
     if (!st.step()) return std::nullopt;
     return st.blob(0);
+  }
+
+  std::vector<ModelRow> all_models() override {
+    std::lock_guard lock(mutex_);
+    std::vector<ModelRow> out;
+    Statement st(db_.handle(),
+                 "SELECT id, generation, path, sha256, metrics, promoted, role FROM models ORDER "
+                 "BY id");
+    while (st.step()) out.push_back(model_of(st));
+    return out;
   }
 
   std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }

@@ -125,6 +125,10 @@ class Store {
   virtual bool has_game(const std::string& source, const std::vector<int>& moves) = 0;
   virtual std::vector<std::int64_t> sample_ids(const std::string& source, Split split) = 0;
   virtual std::vector<StoredSample> samples_by_id(const std::vector<std::int64_t>& ids) = 0;
+  // Up to `limit` games with ids above `after`, in id order, each whole
+  // with its samples (a run copied between stores, game by game).
+  virtual std::vector<std::pair<std::int64_t, GameRecord>> games_after(std::int64_t after,
+                                                                       int limit) = 0;
   // The newest `limit` self-play games played without resigning.
   virtual std::vector<ResignTrace> no_resign_traces(int limit) = 0;
 
@@ -143,6 +147,8 @@ class Store {
   virtual std::vector<ModelRow> models() = 0;
   // Any role's, by generation.
   virtual std::vector<ModelRow> models(const std::string& role) = 0;
+  // Every role's, in the order they were added.
+  virtual std::vector<ModelRow> all_models() = 0;
   // The bytes of a model's net file if the store keeps them.
   virtual std::optional<std::string> model_weights(std::int64_t model) = 0;
   virtual std::vector<TrainingLog> training_logs() = 0;  // the Zero loop's, in step order

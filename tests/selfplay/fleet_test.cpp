@@ -3,7 +3,8 @@
 // it (each started in a directory of its own, with the trainer's net files
 // out of reach), the nets fetched from the store and checked, a damaged
 // net in the store passed over for the last good one, a following worker
-// that switches to each new net and rides out a server restart.
+// that switches to each new net and rides out a server restart, and a run
+// moved from a file to a server and back.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -198,6 +199,90 @@ TEST(Fleet, AFollowingWorkerPlaysEachNewNetAndRidesOutAServerRestart) {
       "samples) FROM games");
   EXPECT_EQ(check.integer(0, 0), check.integer(0, 1));
   EXPECT_EQ(check.integer(0, 2), check.integer(0, 3));
+}
+
+bool same_games(Store& a, Store& b) {
+  const auto x = a.games_after(0, 1 << 20), y = b.games_after(0, 1 << 20);
+  if (x.size() != y.size()) return false;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const GameRecord &g = x[i].second, &h = y[i].second;
+    if (x[i].first != y[i].first || g.seed != h.seed || g.worker != h.worker ||
+        g.result != h.result || g.moves != h.moves || g.source != h.source ||
+        g.no_resign != h.no_resign || g.samples.size() != h.samples.size())
+      return false;
+    for (std::size_t k = 0; k < g.samples.size(); ++k) {
+      const SampleRecord &s = g.samples[k], &t = h.samples[k];
+      if (s.ply != t.ply || s.policy != t.policy || s.z != t.z || s.to_move != t.to_move ||
+          s.root_value != t.root_value)
+        return false;
+    }
+  }
+  return true;
+}
+
+// A run begun on one machine (SQLite) moves to a server, its workers go on
+// there, and it comes back to a file: nothing lost or changed on the way.
+TEST(Fleet, ARunMovesToAServerAndBackWhole) {
+  testing::TempDir dir, worker;
+  const std::string file = dir.file("run.sqlite");
+  const auto loop = testing::run_process(
+      {ARBOR_BINARY,     "loop", "--db",          file, "--game",      "tictactoe",
+       "--iterations",   "2",    "--games",       "6",  "--visits",    "16",
+       "--steps",        "10",   "--batch",       "32", "--threads",   "1",
+       "--gate-games",   "2",    "--gate-visits", "8",  "--threshold", "0",
+       "--report-games", "0"});
+  ASSERT_EQ(loop.exit_code, 0) << loop.err;
+  const std::string server = testing::postgres_server().new_database();
+  const auto copy =
+      testing::run_process({ARBOR_BINARY, "store", "copy", "--from", file, "--to", server});
+  ASSERT_EQ(copy.exit_code, 0) << copy.err;
+  EXPECT_NE(copy.out.find("12 games"), std::string::npos) << copy.out;
+  EXPECT_NE(copy.out.find("3 models (3 with their nets), 2 gates"), std::string::npos) << copy.out;
+
+  auto a = open_store(file, false);
+  auto b = open_store(server);
+  EXPECT_EQ(b->run()->game, "tictactoe");
+  EXPECT_TRUE(same_games(*a, *b));
+  const auto ma = a->all_models(), mb = b->all_models();
+  ASSERT_EQ(ma.size(), mb.size());
+  for (std::size_t i = 0; i < ma.size(); ++i) {
+    EXPECT_EQ(ma[i].generation, mb[i].generation);
+    EXPECT_EQ(ma[i].sha256, mb[i].sha256);
+    EXPECT_EQ(ma[i].promoted, mb[i].promoted);
+    const auto net = b->model_weights(mb[i].id);
+    ASSERT_TRUE(net.has_value());
+    EXPECT_EQ(*net, read_file(ma[i].path));
+  }
+  const auto la = a->training_logs(), lb = b->training_logs();
+  ASSERT_EQ(la.size(), lb.size());
+  for (std::size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i].policy, lb[i].policy);
+  const auto ga = a->gate_results(), gb = b->gate_results();
+  ASSERT_EQ(ga.size(), gb.size());
+  for (std::size_t i = 0; i < ga.size(); ++i) EXPECT_EQ(ga[i].wins, gb[i].wins);
+  Rng r1(4), r2(4);
+  const auto wa = a->sample_window(40, 64, r1), wb = b->sample_window(40, 64, r2);
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_EQ(wa[i].moves, wb[i].moves);
+
+  // A worker elsewhere goes on with the copied run's newest net.
+  const auto play = arbor_in(worker.path(), {"selfplay", "--db", server, "--game", "tictactoe",
+                                             "--games", "2", "--visits", "8", "--worker", "w2"});
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  EXPECT_EQ(b->game_count(), 14);
+
+  // Back to a file; a copy never goes into a store that holds a run.
+  const std::string back = dir.file("back.sqlite");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "store", "copy", "--from", server, "--to", back})
+                .exit_code,
+            0);
+  auto c = open_store(back, false);
+  EXPECT_TRUE(same_games(*b, *c));
+  EXPECT_EQ(c->all_models().size(), 3u);
+  const auto again =
+      testing::run_process({ARBOR_BINARY, "store", "copy", "--from", file, "--to", server});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("not empty"), std::string::npos) << again.err;
+  EXPECT_EQ(b->game_count(), 14);
 }
 
 }  // namespace

@@ -401,6 +401,47 @@ TEST_P(StoreTest, AReadOnlyStoreReadsAndRefusesWrites) {
 }
 
 // The trainer draws the same samples from the same games on either
+// What a copy reads: whole games in id order from any point, and every
+// role's models.
+TEST_P(StoreTest, GamesReadBackWholeInIdOrderFromAnyPoint) {
+  auto store = open_store(fresh());
+  for (std::uint64_t seed = 1; seed <= 7; ++seed) {
+    GameRecord g = synthetic_game(seed, std::to_string(seed) + "w");
+    g.no_resign = seed == 3;
+    g.source = seed == 5 ? kExpertSource : kSelfplaySource;
+    store->add_game(g);
+  }
+  const auto games = store->games_after(2, 4);
+  ASSERT_EQ(games.size(), 4u);
+  for (std::size_t i = 0; i < games.size(); ++i) {
+    const std::uint64_t seed = 3 + i;
+    const GameRecord want = synthetic_game(seed, "");
+    const GameRecord& got = games[i].second;
+    EXPECT_EQ(games[i].first, static_cast<std::int64_t>(seed));
+    EXPECT_EQ(got.seed, seed);
+    EXPECT_EQ(got.worker, std::to_string(seed) + "w");
+    EXPECT_EQ(got.moves, want.moves);
+    EXPECT_EQ(got.result, want.result);
+    EXPECT_EQ(got.no_resign, seed == 3);
+    EXPECT_EQ(got.source, seed == 5 ? kExpertSource : kSelfplaySource);
+    ASSERT_EQ(got.samples.size(), want.samples.size());
+    for (std::size_t k = 0; k < want.samples.size(); ++k) {
+      EXPECT_EQ(got.samples[k].ply, want.samples[k].ply);
+      EXPECT_EQ(got.samples[k].policy, want.samples[k].policy);
+      EXPECT_EQ(got.samples[k].z, want.samples[k].z);
+      EXPECT_EQ(got.samples[k].to_move, want.samples[k].to_move);
+    }
+  }
+  EXPECT_TRUE(store->games_after(7, 10).empty());
+  store->add_model({0, 0, "gen-0000", "x", "", true, "zero"});
+  store->add_model({0, 0, "sl-0000", "y", "", false, "sl-policy"}, {}, "the net's bytes");
+  const auto all = store->all_models();
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[1].role, "sl-policy");
+  EXPECT_FALSE(store->model_weights(all[0].id).has_value());
+  EXPECT_EQ(store->model_weights(all[1].id).value_or(""), "the net's bytes");
+}
+
 // backend: a run moved between them goes on as it would have.
 TEST(Store, OneSeedDrawsTheSameSamplesOnBothBackends) {
   testing::TempDir dir;

@@ -108,7 +108,7 @@ pid_t spawn_as(const Account& account, const std::vector<std::string>& argv, con
 
 }  // namespace
 
-PostgresServer::PostgresServer() : bindir_(server_bindir()) {
+PostgresServer::PostgresServer(bool durable) : durable_(durable), bindir_(server_bindir()) {
   const Account account = server_account();
   if (account.drop) {
     // The server's user must own its directory; root may still read it.
@@ -131,10 +131,11 @@ PostgresServer::PostgresServer() : bindir_(server_bindir()) {
 void PostgresServer::start() {
   const Account account = server_account();
   const std::string log = dir_.file("server.log");
-  pid_ = spawn_as(account,
-                  {bindir_ + "/postgres", "-D", dir_.file("data"), "-k", dir_.path(), "-c",
-                   "listen_addresses=", "-c", "fsync=off", "-c", "max_connections=100"},
-                  log, true);
+  pid_ = spawn_as(
+      account,
+      {bindir_ + "/postgres", "-D", dir_.file("data"), "-k", dir_.path(), "-c",
+       "listen_addresses=", "-c", durable_ ? "fsync=on" : "fsync=off", "-c", "max_connections=100"},
+      log, true);
   const std::string ping = "host=" + dir_.path() + " dbname=postgres user=arbor";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (PQping(ping.c_str()) != PQPING_OK) {

@@ -17,7 +17,9 @@ class PostgresServer {
  public:
   // Throws std::runtime_error saying why the server could not start (no
   // server binaries, initdb's or the server's own words).
-  PostgresServer();
+  // `durable`: the server flushes its log to disk at every commit, as a
+  // real one does (fsync on; for benchmarks). Tests do without.
+  explicit PostgresServer(bool durable = false);
   ~PostgresServer();
   PostgresServer(const PostgresServer&) = delete;
   PostgresServer& operator=(const PostgresServer&) = delete;
@@ -34,6 +36,7 @@ class PostgresServer {
 
  private:
   TempDir dir_;
+  bool durable_ = false;
   std::string bindir_;
   pid_t pid_ = -1;
   int databases_ = 0;

@@ -229,7 +229,7 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
   const selfplay::WorkerReport r = selfplay::run_selfplay(
       start, sc,
       [&] {
-        return NetEval<S>(queues[static_cast<std::size_t>(next_queue++ % nets)], true, cache);
+        return NetEval<S>(queues[static_cast<std::size_t>(next_queue++ % nets)], true, cache, seed);
       },
       store, model.row.id, c.games, c.threads, seed, c.worker,
       [tty = isatty(STDERR_FILENO) != 0](const selfplay::WorkerReport& p) {

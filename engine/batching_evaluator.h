@@ -143,10 +143,15 @@ class BatchingEvaluator {
  public:
   static constexpr bool kGivesPriors = true;
 
-  // `cache` may be null (no cache); it may be shared by many evaluators.
+  // `cache` may be null (no cache); it may be shared by many evaluators,
+  // which then draw each position's symmetry from its key and `salt` (give
+  // every batch of games its own, as a seed).
   BatchingEvaluator(std::shared_ptr<BatchQueue<Backend>> queue, bool random_symmetry,
-                    std::shared_ptr<EvalCache> cache = nullptr)
-      : queue_(std::move(queue)), random_symmetry_(random_symmetry), cache_(std::move(cache)) {}
+                    std::shared_ptr<EvalCache> cache = nullptr, std::uint64_t salt = 0)
+      : queue_(std::move(queue)),
+        random_symmetry_(random_symmetry),
+        cache_(std::move(cache)),
+        salt_(salt) {}
 
   Returns evaluate(const S& state, const ActionList& actions, std::span<float> priors, Rng& rng) {
     // Per-thread scratch, sized once: no allocation per evaluation.
@@ -164,7 +169,14 @@ class BatchingEvaluator {
     int sym = 0;
     if (random_symmetry_ && state.num_symmetries() == kDihedralCount &&
         shape.height == shape.width) {
-      sym = static_cast<int>(rng.uniform(kDihedralCount));
+      // With a cache (shared by the games of a worker), the symmetry is the
+      // position's own, drawn from its key and the salt: what one game
+      // caches is what any other would have computed, and a hit draws
+      // nothing from the search's generator, so a game does not depend on
+      // the others' timing. (The salt keeps one position from being seen
+      // the same way by every batch of games.)
+      sym = cache_ && !priors.empty() ? static_cast<int>(Rng(key ^ salt_).next() % kDihedralCount)
+                                      : static_cast<int>(rng.uniform(kDihedralCount));
       moved.resize(planes.size());
       transform_planes(shape, sym, planes, moved);
       std::swap(planes, moved);
@@ -198,6 +210,7 @@ class BatchingEvaluator {
   std::shared_ptr<BatchQueue<Backend>> queue_;
   bool random_symmetry_;
   std::shared_ptr<EvalCache> cache_;
+  std::uint64_t salt_;
 };
 
 }  // namespace arbor

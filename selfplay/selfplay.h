@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -161,9 +162,14 @@ struct WorkerReport {
   double seconds = 0, store_seconds = 0;
 };
 
-// `games` games, `parallel` at a time, each stored as it ends (one
-// transaction per game). make_eval() gives each game its evaluator (a
-// handle on the shared batch queue). Seeds are seed, seed + 1, ...
+// `games` games, `parallel` at a time, stored one transaction a game in
+// the order of their seeds, whichever ends first: the store's ids, and so
+// the training window and the resign calibration, do not depend on the
+// threads' timing, and a seed gives the same run on any number of threads.
+// (A game that ends early waits in memory for the ones before it; a killed
+// worker loses those too, never part of one.) make_eval() gives each game
+// its evaluator (a handle on the shared batch queue). Seeds are seed,
+// seed + 1, ...
 template <Game S, class MakeEval>
 WorkerReport run_selfplay(const S& start, const SelfplayConfig& cfg, MakeEval&& make_eval,
                           Store& store, std::int64_t model, int games, int parallel,
@@ -174,6 +180,42 @@ WorkerReport run_selfplay(const S& start, const SelfplayConfig& cfg, MakeEval&& 
   WorkerReport report;
   const auto t0 = std::chrono::steady_clock::now();
   std::exception_ptr failure;
+  std::map<int, PlayedGame> ended;  // played, waiting for the games before them
+  int next_to_store = 0;
+  bool storing = false;  // a thread is storing: it takes the games that end meanwhile
+  const auto store_in_order = [&](int g, PlayedGame played) {
+    std::unique_lock lock(mutex);
+    ended.emplace(g, std::move(played));
+    if (storing) return;
+    storing = true;
+    try {
+      while (!ended.empty() && ended.begin()->first == next_to_store) {
+        PlayedGame p = std::move(ended.begin()->second);
+        ended.erase(ended.begin());
+        lock.unlock();
+        const auto s0 = std::chrono::steady_clock::now();
+        store.add_game(p.record);
+        const double stored =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+        lock.lock();
+        ++next_to_store;
+        ++report.games;
+        report.samples += static_cast<long>(p.record.samples.size());
+        report.resigned += p.resigned;
+        report.no_resign += p.no_resign;
+        report.false_resigns += p.would_have_resigned_wrongly;
+        report.store_seconds += stored;
+        report.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (progress) progress(report);
+      }
+    } catch (...) {
+      if (!lock.owns_lock()) lock.lock();
+      storing = false;
+      throw;
+    }
+    storing = false;
+  };
   auto work = [&] {
     try {
       auto eval = make_eval();
@@ -181,20 +223,7 @@ WorkerReport run_selfplay(const S& start, const SelfplayConfig& cfg, MakeEval&& 
         PlayedGame played = play_game(start, cfg, eval, seed + static_cast<std::uint64_t>(g));
         played.record.model = model;
         played.record.worker = worker;
-        const auto s0 = std::chrono::steady_clock::now();
-        store.add_game(played.record);
-        const double stored =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-        std::lock_guard lock(mutex);
-        ++report.games;
-        report.samples += static_cast<long>(played.record.samples.size());
-        report.resigned += played.resigned;
-        report.no_resign += played.no_resign;
-        report.false_resigns += played.would_have_resigned_wrongly;
-        report.store_seconds += stored;
-        report.seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (progress) progress(report);
+        store_in_order(g, std::move(played));
       }
     } catch (...) {
       std::lock_guard lock(mutex);

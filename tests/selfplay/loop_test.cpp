@@ -6,8 +6,10 @@
 // never loses in >= 95% of 200 games; and over every reachable position,
 // the raw policy's favourite move is an exact-solver winning move in >= 90%
 // of those with a win in one, and the one saving block in >= 90% of those
-// where only a block avoids losing at once (measured with seeds 3, 4, 5:
-// wins 97.0%, 93.6%, 95.8%; blocks 98.9%, 92.5%, 97.0%).
+// where only a block avoids losing at once. Seed 3 gives wins 94.1%,
+// blocks 96.3%. The figures depend much on the seed: seeds 4 and 5 give
+// wins 74.6% and 91.6%, blocks 60.9% and 84.9% (and seed 4 gave 87.2% and
+// 79.5% before self-play drew its symmetries from the positions).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -320,6 +322,26 @@ TEST(Loop, WorkersStartingANewRunAtOnceShareOneGenerationZero) {
     EXPECT_EQ(store->game_count(), 3);
     EXPECT_NO_THROW(nn::load_net(store->models()[0].path));
   }
+}
+
+// Games on two threads end in any order; the store keeps them in the order
+// of their seeds, so the same command gives the same store, ids and all.
+TEST(Loop, SelfplayOnTwoThreadsStoresTheSameGamesInTheSameOrder) {
+  testing::TempDir dir;
+  std::vector<std::vector<std::pair<std::uint64_t, std::vector<int>>>> runs;
+  for (const char* name : {"a.sqlite", "b.sqlite"}) {
+    const auto r = testing::run_process({ARBOR_BINARY, "selfplay", "--db", dir.file(name), "--game",
+                                         "tictactoe", "--games", "40", "--threads", "2", "--visits",
+                                         "24", "--seed", "8"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    runs.emplace_back();
+    for (const auto& [id, g] : open_store(dir.file(name), false)->games_after(0, 1000))
+      runs.back().emplace_back(g.seed, g.moves);
+  }
+  ASSERT_EQ(runs[0].size(), 40u);
+  for (std::size_t i = 1; i < runs[0].size(); ++i)
+    EXPECT_EQ(runs[0][i].first, runs[0][i - 1].first + 1) << "stored out of seed order at " << i;
+  EXPECT_EQ(runs[0], runs[1]);
 }
 
 // A run started with a relative --db goes on from another directory: the

@@ -366,6 +366,59 @@ TEST(Store, BadFilesGiveClearErrorsAndLoseNothing) {
   EXPECT_EQ(open_store(path, false)->game_count(), 1);
 }
 
+// A fleet's shape: eight writer processes and a trainer (reading windows,
+// adding generations) at once. Every game stored whole, no sample lost or
+// counted twice, ids dense and each game's samples one run of them.
+TEST_P(StoreTest, EightWriterProcessesAndATrainerAtOnce) {
+  const std::string path = fresh();
+  open_store(path)->set_run({"go", "size=9", ""});
+  constexpr int kWriters = 8, kGames = 25;
+  std::vector<pid_t> children;
+  for (int w = 0; w <= kWriters; ++w) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid > 0) {
+      children.push_back(pid);
+      continue;
+    }
+    try {
+      auto store = open_store(path, false);
+      if (w == kWriters) {  // the trainer
+        Rng rng(5);
+        for (int k = 0; k < 40; ++k) {
+          store->sample_window(1000, 64, rng);
+          if (k % 10 == 9)
+            store->add_model({0, k / 10, "gen", "x", "", true}, {{0, k, 1, 1, 0, 0}});
+        }
+      } else {
+        for (int k = 0; k < kGames; ++k)
+          store->add_game(synthetic_game(static_cast<std::uint64_t>(w * 1000 + k), "w"));
+      }
+      _exit(0);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child %d: %s\n", w, e.what());
+      _exit(3);
+    }
+  }
+  for (const pid_t pid : children) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  std::int64_t games = 0;
+  expect_consistent(*this, GetParam(), path, &games);
+  EXPECT_EQ(games, kWriters * kGames);
+  std::int64_t samples = 0;
+  for (int w = 0; w < kWriters; ++w)
+    for (int k = 0; k < kGames; ++k)
+      samples += static_cast<std::int64_t>(
+          synthetic_game(static_cast<std::uint64_t>(w * 1000 + k), "").samples.size());
+  auto store = open_store(path, false);
+  EXPECT_EQ(store->sample_count(), samples);
+  EXPECT_EQ(store->models().size(), 4u);
+  EXPECT_EQ(store->training_logs().size(), 4u);
+}
+
 TEST_P(StoreTest, ANewerSchemaIsRefusedAndNothingIsLost) {
   const std::string path = fresh();
   open_store(path)->add_game(synthetic_game(1, "w"));

@@ -325,23 +325,26 @@ TEST(Loop, WorkersStartingANewRunAtOnceShareOneGenerationZero) {
 }
 
 // Games on two threads end in any order; the store keeps them in the order
-// of their seeds, so the same command gives the same store, ids and all.
+// of their seeds, so the same command gives the same store, ids and all,
+// and the same as on one thread.
 TEST(Loop, SelfplayOnTwoThreadsStoresTheSameGamesInTheSameOrder) {
   testing::TempDir dir;
   std::vector<std::vector<std::pair<std::uint64_t, std::vector<int>>>> runs;
-  for (const char* name : {"a.sqlite", "b.sqlite"}) {
-    const auto r = testing::run_process({ARBOR_BINARY, "selfplay", "--db", dir.file(name), "--game",
-                                         "tictactoe", "--games", "40", "--threads", "2", "--visits",
-                                         "24", "--seed", "8"});
+  for (const char* threads : {"2", "2", "1"}) {
+    const std::string name = dir.file(std::to_string(runs.size()) + ".sqlite");
+    const auto r = testing::run_process({ARBOR_BINARY, "selfplay", "--db", name, "--game",
+                                         "tictactoe", "--games", "40", "--threads", threads,
+                                         "--visits", "24", "--seed", "8"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     runs.emplace_back();
-    for (const auto& [id, g] : open_store(dir.file(name), false)->games_after(0, 1000))
+    for (const auto& [id, g] : open_store(name, false)->games_after(0, 1000))
       runs.back().emplace_back(g.seed, g.moves);
   }
   ASSERT_EQ(runs[0].size(), 40u);
   for (std::size_t i = 1; i < runs[0].size(); ++i)
     EXPECT_EQ(runs[0][i].first, runs[0][i - 1].first + 1) << "stored out of seed order at " << i;
   EXPECT_EQ(runs[0], runs[1]);
+  EXPECT_EQ(runs[0], runs[2]) << "one thread";
 }
 
 // A run started with a relative --db goes on from another directory: the

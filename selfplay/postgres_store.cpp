@@ -318,16 +318,9 @@ class PostgresStore final : public Store {
     std::lock_guard lock(mutex_);
     return one_model("WHERE role = 'zero' AND promoted = 1 ORDER BY generation DESC LIMIT 1");
   }
-  std::vector<ModelRow> models() override { return models("zero"); }
   std::vector<ModelRow> models(const std::string& role) override {
     std::lock_guard lock(mutex_);
-    const PgResult r = db_.query(
-        "SELECT id, generation, path, sha256, metrics, promoted, role FROM models WHERE role = $1 "
-        "ORDER BY generation",
-        {role});
-    std::vector<ModelRow> out;
-    for (int i = 0; i < r.rows(); ++i) out.push_back(model_of(r, i));
-    return out;
+    return models_where("WHERE role = $1 ORDER BY generation", {role});
   }
 
   std::optional<std::string> model_weights(std::int64_t model) override {
@@ -340,14 +333,9 @@ class PostgresStore final : public Store {
 
   std::vector<ModelRow> all_models() override {
     std::lock_guard lock(mutex_);
-    const PgResult r = db_.query(
-        "SELECT id, generation, path, sha256, metrics, promoted, role FROM models ORDER BY id");
-    std::vector<ModelRow> out;
-    for (int i = 0; i < r.rows(); ++i) out.push_back(model_of(r, i));
-    return out;
+    return models_where("ORDER BY id", {});
   }
 
-  std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }
   std::vector<TrainingLog> training_logs(const std::string& role) override {
     std::lock_guard lock(mutex_);
     const PgResult r = db_.query(
@@ -402,11 +390,17 @@ class PostgresStore final : public Store {
                     r.text(row, 6)};
   }
 
-  std::optional<ModelRow> one_model(const std::string& tail) {
+  std::vector<ModelRow> models_where(const std::string& tail, const std::vector<PgParam>& params) {
     const PgResult r = db_.query(
-        "SELECT id, generation, path, sha256, metrics, promoted, role FROM models " + tail);
-    if (r.rows() == 0) return std::nullopt;
-    return model_of(r, 0);
+        "SELECT id, generation, path, sha256, metrics, promoted, role FROM models " + tail, params);
+    std::vector<ModelRow> out;
+    for (int i = 0; i < r.rows(); ++i) out.push_back(model_of(r, i));
+    return out;
+  }
+  std::optional<ModelRow> one_model(const std::string& tail) {
+    std::vector<ModelRow> rows = models_where(tail, {});
+    if (rows.empty()) return std::nullopt;
+    return rows.front();
   }
 
   // 0 when the database holds no store yet.

@@ -313,7 +313,6 @@ class SqliteStore final : public Store {
     std::lock_guard lock(mutex_);
     return one_model("WHERE role = 'zero' AND promoted = 1 ORDER BY generation DESC LIMIT 1");
   }
-  std::vector<ModelRow> models() override { return models("zero"); }
   std::vector<ModelRow> models(const std::string& role) override {
     std::lock_guard lock(mutex_);
     std::vector<ModelRow> out;
@@ -343,7 +342,6 @@ class SqliteStore final : public Store {
     return out;
   }
 
-  std::vector<TrainingLog> training_logs() override { return training_logs("zero"); }
   std::vector<TrainingLog> training_logs(const std::string& role) override {
     std::lock_guard lock(mutex_);
     std::vector<TrainingLog> out;

@@ -144,15 +144,16 @@ class Store {
   // The Zero loop's generations (role "zero").
   virtual std::optional<ModelRow> latest_model() = 0;
   virtual std::optional<ModelRow> best_model() = 0;
-  virtual std::vector<ModelRow> models() = 0;
+  std::vector<ModelRow> models() { return models("zero"); }
   // Any role's, by generation.
   virtual std::vector<ModelRow> models(const std::string& role) = 0;
   // Every role's, in the order they were added.
   virtual std::vector<ModelRow> all_models() = 0;
   // The bytes of a model's net file if the store keeps them.
   virtual std::optional<std::string> model_weights(std::int64_t model) = 0;
-  virtual std::vector<TrainingLog> training_logs() = 0;  // the Zero loop's, in step order
+  // A role's (the Zero loop's by default), in step order.
   virtual std::vector<TrainingLog> training_logs(const std::string& role) = 0;
+  std::vector<TrainingLog> training_logs() { return training_logs("zero"); }
   virtual void add_gate_result(const GateResult& gate) = 0;  // promotes the candidate if so
   virtual std::vector<GateResult> gate_results() = 0;        // in the order played
 };

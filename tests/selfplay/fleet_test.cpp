@@ -27,11 +27,6 @@
 namespace arbor::selfplay {
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // `arbor args...` started in `dir`, as on a machine of its own.
 testing::ProcessResult arbor_in(const std::string& dir, const std::vector<std::string>& args) {
   std::string line = "cd '" + dir + "' && exec '" + ARBOR_BINARY + "'";
@@ -58,7 +53,7 @@ TEST(Fleet, TheTrainerPublishesNetsThroughTheStoreAndWorkersElsewhereFetchThem) 
     const auto bytes = store->model_weights(m.id);
     ASSERT_TRUE(bytes.has_value()) << m.generation;
     EXPECT_EQ(sha256_hex(*bytes), m.sha256);
-    EXPECT_EQ(*bytes, read_file(m.path));
+    EXPECT_EQ(*bytes, testing::read_file(m.path));
   }
   EXPECT_EQ(store->game_count(), 12);
 
@@ -74,7 +69,7 @@ TEST(Fleet, TheTrainerPublishesNetsThroughTheStoreAndWorkersElsewhereFetchThem) 
   const std::string name = store_name(db);
   const std::string fetched = worker.file(name + "-models/gen-0002.arbnn");
   ASSERT_TRUE(std::filesystem::exists(fetched));
-  EXPECT_EQ(sha256_hex(read_file(fetched)), models[2].sha256);
+  EXPECT_EQ(sha256_hex(testing::read_file(fetched)), models[2].sha256);
   EXPECT_NO_THROW(nn::load_net(fetched));
   // Only the net it plays is fetched.
   EXPECT_FALSE(std::filesystem::exists(worker.file(name + "-models/gen-0001.arbnn")));
@@ -97,7 +92,7 @@ TEST(Fleet, TheTrainerPublishesNetsThroughTheStoreAndWorkersElsewhereFetchThem) 
   // The report reads the server's store, into the current directory.
   const auto report = arbor_in(third.path(), {"report", "--db", db, "--games", "0"});
   ASSERT_EQ(report.exit_code, 0) << report.err;
-  const std::string page = read_file(third.file(name + "-report/report.md"));
+  const std::string page = testing::read_file(third.file(name + "-report/report.md"));
   EXPECT_NE(page.find("17 self-play games"), std::string::npos) << page;
 }
 
@@ -190,7 +185,7 @@ TEST(Fleet, AFollowingWorkerPlaysEachNewNetAndRidesOutAServerRestart) {
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
-  const std::string err = read_file(worker.file("err"));
+  const std::string err = testing::read_file(worker.file("err"));
   EXPECT_NE(err.find("store error"), std::string::npos) << err;
   EXPECT_NE(err.find("trying again"), std::string::npos) << err;
   // Every game whole, and ids dense.
@@ -251,7 +246,7 @@ TEST(Fleet, ARunMovesToAServerAndBackWhole) {
     EXPECT_EQ(ma[i].promoted, mb[i].promoted);
     const auto net = b->model_weights(mb[i].id);
     ASSERT_TRUE(net.has_value());
-    EXPECT_EQ(*net, read_file(ma[i].path));
+    EXPECT_EQ(*net, testing::read_file(ma[i].path));
   }
   const auto la = a->training_logs(), lb = b->training_logs();
   ASSERT_EQ(la.size(), lb.size());

@@ -471,11 +471,6 @@ std::string open_folder(const testing::TempDir& dir) {
   return dir.path();
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 TEST(Loop, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
   namespace fs = std::filesystem;
   for (const bool folder_too : {false, true}) {
@@ -503,7 +498,8 @@ TEST(Loop, AReadOnlyStoreIsAClearErrorAndLosesNothing) {
     const auto report = testing::run_process(as_nobody_if_root(
         {ARBOR_BINARY, "report", "--db", db, "--games", "0", "--out", open_folder(out)}));
     EXPECT_EQ(report.exit_code, 0) << folder_too << ": " << report.err;
-    EXPECT_NE(read_text(out.file("report.md")).find("3 self-play games"), std::string::npos)
+    EXPECT_NE(testing::read_file(out.file("report.md")).find("3 self-play games"),
+              std::string::npos)
         << folder_too;
     fs::permissions(dir.path(), fs::perms::owner_all, fs::perm_options::add);
     fs::permissions(db, fs::perms::owner_write, fs::perm_options::add);

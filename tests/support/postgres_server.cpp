@@ -23,13 +23,6 @@ namespace arbor::testing {
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 // pg_config --bindir: where Debian keeps initdb and postgres (out of PATH,
 // in /usr/lib/postgresql/N/bin).
 std::string pg_config_bindir() {
@@ -124,7 +117,7 @@ PostgresServer::PostgresServer(bool durable) : durable_(durable), bindir_(server
   waitpid(init, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("initdb failed (status " + std::to_string(status) +
-                             "): " + slurp(log));
+                             "): " + read_file(log));
   start();
 }
 
@@ -142,11 +135,12 @@ void PostgresServer::start() {
     int status = 0;
     if (waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
-      throw std::runtime_error("the PostgreSQL server stopped while starting: " + slurp(log));
+      throw std::runtime_error("the PostgreSQL server stopped while starting: " + read_file(log));
     }
     if (std::chrono::steady_clock::now() > deadline) {
       stop();
-      throw std::runtime_error("the PostgreSQL server did not answer within 60 s: " + slurp(log));
+      throw std::runtime_error("the PostgreSQL server did not answer within 60 s: " +
+                               read_file(log));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

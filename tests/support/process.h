@@ -15,6 +15,9 @@ struct ProcessResult {
 
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input = "");
 
+// A whole file's bytes ("" if it cannot be read).
+std::string read_file(const std::string& path);
+
 // A fresh directory under the system temp dir, removed by the destructor.
 class TempDir {
  public:

@@ -280,5 +280,56 @@ TEST(Fleet, ARunMovesToAServerAndBackWhole) {
   EXPECT_EQ(b->game_count(), 14);
 }
 
+// The trainer killed at random moments on a server's run: every generation
+// the store holds has its training log and its whole net, and a worker
+// elsewhere plays the newest.
+TEST(Fleet, AKilledTrainerLeavesWholeGenerationsWithTheirNets) {
+  const std::string db = testing::postgres_server().new_database();
+  testing::TempDir trainer, worker;
+  ASSERT_EQ(arbor_in(trainer.path(), {"selfplay", "--db", db, "--games", "30"}).exit_code, 0);
+  Rng rng(11);
+#ifdef NDEBUG
+  const int rounds = 16, min_us = 50000, spread_us = 600000;
+#else
+  const int rounds = 5, min_us = 1500000, spread_us = 3000000;
+#endif
+  auto store = open_store(db);
+  std::size_t generations = store->models().size();
+  for (int round = 0; round < rounds; ++round) {
+    const pid_t pid = start_in(
+        trainer.path(),
+        {"train", "--db", db, "--steps", std::to_string(20 + rng.uniform(600)), "--batch", "32"});
+    usleep(static_cast<useconds_t>(min_us + static_cast<int>(rng.uniform(spread_us))));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const std::size_t now = store->models().size();
+    if (WIFEXITED(status)) {
+      ASSERT_EQ(WEXITSTATUS(status), 0) << testing::read_file(trainer.file("err"));
+      ASSERT_EQ(now, generations + 1);
+    } else {
+      ASSERT_TRUE(now == generations || now == generations + 1) << now << " after " << generations;
+    }
+    generations = now;
+    const auto orphans = PgConnection(db).query(
+        "SELECT count(*) FROM training t WHERE NOT EXISTS (SELECT 1 FROM models m WHERE m.id = "
+        "t.model)");
+    ASSERT_EQ(orphans.integer(0, 0), 0) << "a training log without its model";
+  }
+  const auto logs = store->training_logs();
+  for (const ModelRow& m : store->models()) {
+    const auto net = store->model_weights(m.id);
+    ASSERT_TRUE(net.has_value()) << "generation " << m.generation;
+    EXPECT_EQ(sha256_hex(*net), m.sha256) << "generation " << m.generation;
+    bool logged = m.generation == 0;
+    for (const TrainingLog& l : logs) logged = logged || l.model == m.id;
+    EXPECT_TRUE(logged) << "generation " << m.generation << " has no training log";
+  }
+  for (std::size_t i = 1; i < logs.size(); ++i) EXPECT_LT(logs[i - 1].step, logs[i].step);
+  const auto play =
+      arbor_in(worker.path(), {"selfplay", "--db", db, "--games", "2", "--worker", "elsewhere"});
+  EXPECT_EQ(play.exit_code, 0) << play.err;
+}
+
 }  // namespace
 }  // namespace arbor::selfplay

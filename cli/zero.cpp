@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -182,7 +184,8 @@ template <Game S>
 using NetEval = BatchingEvaluator<S, nn::InferenceNet>;
 
 template <Game S>
-int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
+int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start,
+                   const std::function<bool()>& stop_before_next = {}) {
   LoadedModel model = best_or_new(store, c, start);
   // One single-threaded net per game thread: on this CPU two nets on two
   // cores evaluate twice as fast as one net given batches of two (see the
@@ -237,7 +240,8 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) 
         if (tty)
           std::fprintf(stderr, "\rselfplay: %d games, %ld samples, %.1f games/min ", p.games,
                        p.samples, 60.0 * p.games / std::max(1e-9, p.seconds));
-      });
+      },
+      stop_before_next);
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   std::printf(
       "selfplay: generation %d, %d games, %ld samples in %.1f s (%.1f games/min); resigned %d, "
@@ -360,18 +364,37 @@ int loop(selfplay::Store& store, const ZeroConfig& c, const S& start) {
 }
 
 // `arbor selfplay --follow`: a fleet worker, until it is stopped (any
-// signal: only whole games are ever stored). Rounds of --games games, each
-// with the newest promoted generation, so that a new net is played from
-// the next round on. A store that fails (a server restarting, the network)
-// is reported, and the worker opens it again after a back-off of 1, 2, 4 ...
-// 60 s; games that were reported stored stay stored.
+// signal: only whole games are ever stored). Rounds of up to --games games
+// with the newest promoted generation; a newer one (looked for every few
+// seconds) ends the round, so each thread plays it from its next game on.
+// A store that fails (a server restarting, the network) is reported, and
+// the worker opens it again after a back-off of 1, 2, 4 ... 60 s; games
+// that were reported stored stay stored.
+// How often a following worker asks the store for a newer net.
+constexpr int kFollowPollSeconds = 2;
+
 template <Game S>
 int follow(const ZeroConfig& c, const S& start) {
   for (int failures = 0;;) {
     try {
       auto store = open_run(c.db, c.game);
       for (;;) {
-        selfplay_phase(*store, c, start);
+        const auto best = store->best_model();
+        const std::int64_t playing = best ? best->id : 0;
+        std::mutex mutex;
+        auto last = std::chrono::steady_clock::now();
+        bool newer = false;
+        const auto newer_net = [&] {
+          std::lock_guard lock(mutex);
+          const auto now = std::chrono::steady_clock::now();
+          if (!newer && now - last >= std::chrono::seconds(kFollowPollSeconds)) {
+            last = now;
+            const auto b = store->best_model();
+            newer = b && b->id != playing;
+          }
+          return newer;
+        };
+        selfplay_phase(*store, c, start, newer_net);
         std::fflush(stdout);
         failures = 0;
       }

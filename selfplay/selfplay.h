@@ -170,11 +170,14 @@ struct WorkerReport {
 // worker loses those too, never part of one.) make_eval() gives each game
 // its evaluator (a handle on the shared batch queue). Seeds are seed,
 // seed + 1, ...
+// `stop_before_next` (if given, callable from any thread) is asked before
+// each new game: true ends the batch once the games in play are stored.
 template <Game S, class MakeEval>
 WorkerReport run_selfplay(const S& start, const SelfplayConfig& cfg, MakeEval&& make_eval,
                           Store& store, std::int64_t model, int games, int parallel,
                           std::uint64_t seed, const std::string& worker,
-                          const std::function<void(const WorkerReport&)>& progress = {}) {
+                          const std::function<void(const WorkerReport&)>& progress = {},
+                          const std::function<bool()>& stop_before_next = {}) {
   std::atomic<int> next{0};
   std::mutex mutex;
   WorkerReport report;
@@ -219,7 +222,12 @@ WorkerReport run_selfplay(const S& start, const SelfplayConfig& cfg, MakeEval&& 
   auto work = [&] {
     try {
       auto eval = make_eval();
-      for (int g = next++; g < games; g = next++) {
+      for (;;) {
+        // Asked before a game takes its number, so that every number taken
+        // is played and the games stored in order have no gap.
+        if (stop_before_next && stop_before_next()) break;
+        const int g = next++;
+        if (g >= games) break;
         PlayedGame played = play_game(start, cfg, eval, seed + static_cast<std::uint64_t>(g));
         played.record.model = model;
         played.record.worker = worker;

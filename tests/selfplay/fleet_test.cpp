@@ -89,11 +89,30 @@ TEST(Fleet, TheTrainerPublishesNetsThroughTheStoreAndWorkersElsewhereFetchThem) 
   EXPECT_FALSE(std::filesystem::exists(third.file(name + "-models/gen-0002.arbnn")));
   EXPECT_EQ(store->game_count(), 17);
 
+  // A net for another game, whole and with its digest, as the newest
+  // generation: refused by what it is, and the last good one is played.
+  const std::string foreign = third.file("foreign.arbnn");
+  ASSERT_EQ(testing::run_process({ARBOR_BINARY, "nn", "init", "--out", foreign, "--preset", "tiny",
+                                  "--planes", "4", "--size", "9", "--tag", "go 4x9x9 82"})
+                .exit_code,
+            0);
+  const std::string bytes = testing::read_file(foreign);
+  store->add_model({0, 3, "/elsewhere/gen-0003.arbnn", sha256_hex(bytes), "", true}, {}, bytes);
+  testing::TempDir fourth;
+  std::filesystem::rename(trainer.path(), moved);
+  const auto refused = arbor_in(fourth.path(), {"selfplay", "--db", db, "--game", "tictactoe",
+                                                "--games", "1", "--visits", "16", "--seed", "12"});
+  std::filesystem::rename(moved, trainer.path());
+  ASSERT_EQ(refused.exit_code, 0) << refused.err;
+  EXPECT_NE(refused.err.find("generation 3 is unusable"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.out.find("generation 1"), std::string::npos) << refused.out;
+  EXPECT_EQ(store->game_count(), 18);
+
   // The report reads the server's store, into the current directory.
   const auto report = arbor_in(third.path(), {"report", "--db", db, "--games", "0"});
   ASSERT_EQ(report.exit_code, 0) << report.err;
   const std::string page = testing::read_file(third.file(name + "-report/report.md"));
-  EXPECT_NE(page.find("17 self-play games"), std::string::npos) << page;
+  EXPECT_NE(page.find("18 self-play games"), std::string::npos) << page;
 }
 
 TEST(Fleet, WorkersStartingANewServerRunAtOnceShareOneGenerationZero) {
@@ -154,11 +173,12 @@ TEST(Fleet, AFollowingWorkerPlaysEachNewNetAndRidesOutAServerRestart) {
     return a;
   };
   const pid_t pid =
-      start_in(worker.path(), args({"selfplay", "--db", db, "--follow", "--games", "2", "--threads",
-                                    "1", "--visits", "8", "--worker", "w1"}));
+      start_in(worker.path(), args({"selfplay", "--db", db, "--follow", "--games", "1000",
+                                    "--threads", "1", "--visits", "8", "--worker", "w1"}));
   auto store = open_store(db);
   ASSERT_TRUE(eventually([&] { return store->game_count() >= 4; }));
-  // A new generation: the worker plays it from its next round on.
+  // A new generation: the worker plays it from its next game on (its round
+  // of 1000 games ends there).
   const auto train =
       arbor_in(trainer.path(), args({"train", "--db", db, "--steps", "5", "--batch", "16"}));
   ASSERT_EQ(train.exit_code, 0) << train.err;

@@ -1,4 +1,4 @@
-arbor_test(selfplay_store_test store_test.cpp trainer_test.cpp resign_test.cpp)
+arbor_test(selfplay_store_test store_test.cpp trainer_test.cpp resign_test.cpp selfplay_test.cpp)
 target_link_libraries(selfplay_store_test PRIVATE arbor_selfplay arbor_games arbor_engine)
 arbor_test(selfplay_loop_test SLOW loop_test.cpp fleet_test.cpp)
 target_link_libraries(selfplay_loop_test PRIVATE arbor_selfplay arbor_games)

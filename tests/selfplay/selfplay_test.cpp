@@ -1,0 +1,62 @@
+// run_selfplay's threads: whichever game ends first, games are stored in
+// the order of their seeds, the same games on one thread as on three, and
+// a batch stopped early leaves no gap. (Also run under ThreadSanitizer.)
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "engine/evaluator.h"
+#include "games/tictactoe.h"
+#include "selfplay/selfplay.h"
+#include "selfplay/store.h"
+#include "tests/support/process.h"
+
+namespace arbor::selfplay {
+namespace {
+
+SelfplayConfig quick() {
+  SelfplayConfig c;
+  c.visits = 24;
+  c.resign_value = -1;
+  return c;
+}
+
+std::vector<std::pair<std::uint64_t, std::vector<int>>> stored(Store& store) {
+  std::vector<std::pair<std::uint64_t, std::vector<int>>> out;
+  for (const auto& [id, g] : store.games_after(0, 1 << 20)) out.emplace_back(g.seed, g.moves);
+  return out;
+}
+
+TEST(RunSelfplay, StoresGamesInSeedOrderAndTheSameOnAnyNumberOfThreads) {
+  testing::TempDir dir;
+  std::vector<std::vector<std::pair<std::uint64_t, std::vector<int>>>> runs;
+  for (const int threads : {1, 3, 3}) {
+    auto store = open_store(dir.file(std::to_string(runs.size()) + ".sqlite"));
+    const WorkerReport r = run_selfplay(
+        tictactoe::State{}, quick(), [] { return RolloutEvaluator{}; }, *store, 0, 30, threads, 500,
+        "t");
+    EXPECT_EQ(r.games, 30);
+    runs.push_back(stored(*store));
+  }
+  ASSERT_EQ(runs[0].size(), 30u);
+  for (std::size_t i = 0; i < runs[0].size(); ++i) EXPECT_EQ(runs[0][i].first, 500 + i);
+  EXPECT_EQ(runs[1], runs[0]);
+  EXPECT_EQ(runs[2], runs[0]);
+}
+
+TEST(RunSelfplay, ABatchStoppedBeforeItsEndIsItsFirstGamesWithoutAGap) {
+  testing::TempDir dir;
+  auto store = open_store(dir.file("run.sqlite"));
+  std::atomic<int> asked{0};
+  const WorkerReport r = run_selfplay(
+      tictactoe::State{}, quick(), [] { return RolloutEvaluator{}; }, *store, 0, 1000, 3, 70, "t",
+      {}, [&] { return ++asked > 12; });
+  EXPECT_GE(r.games, 10);
+  EXPECT_LE(r.games, 12);
+  const auto games = stored(*store);
+  ASSERT_EQ(static_cast<int>(games.size()), r.games);
+  for (std::size_t i = 0; i < games.size(); ++i) EXPECT_EQ(games[i].first, 70 + i);
+}
+
+}  // namespace
+}  // namespace arbor::selfplay

@@ -175,6 +175,14 @@ TEST(Fleet, AFollowingWorkerPlaysEachNewNetAndRidesOutAServerRestart) {
   const pid_t pid =
       start_in(worker.path(), args({"selfplay", "--db", db, "--follow", "--games", "1000",
                                     "--threads", "1", "--visits", "8", "--worker", "w1"}));
+  // Stopped however the test ends: a failed assertion must not leave a
+  // worker retrying forever against a server that is gone.
+  struct Reap {
+    pid_t pid;
+    ~Reap() {
+      if (pid > 0 && kill(pid, SIGKILL) == 0) waitpid(pid, nullptr, 0);
+    }
+  } reap{pid};
   auto store = open_store(db);
   ASSERT_TRUE(eventually([&] { return store->game_count() >= 4; }));
   // A new generation: the worker plays it from its next game on (its round
@@ -205,6 +213,7 @@ TEST(Fleet, AFollowingWorkerPlaysEachNewNetAndRidesOutAServerRestart) {
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
+  reap.pid = -1;
   const std::string err = testing::read_file(worker.file("err"));
   EXPECT_NE(err.find("store error"), std::string::npos) << err;
   EXPECT_NE(err.find("trying again"), std::string::npos) << err;

@@ -23,6 +23,7 @@
 #include "cli/report.h"
 #include "cli/search_options.h"
 #include "cli/zero_run.h"
+#include "core/rng.h"
 #include "core/sha256.h"
 #include "engine/batching_evaluator.h"
 #include "nn/inference.h"
@@ -226,7 +227,7 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start,
   // plays new games rather than repeating old ones; a named worker's own
   // seeds differ from another's that reads the same count.
   const std::uint64_t named =
-      c.worker == "selfplay" ? 0 : std::hash<std::string>{}(c.worker) & 0xFFFF'FFFF'0000'0000ULL;
+      c.worker == "selfplay" ? 0 : Rng::hash_seed(c.worker) & 0xFFFF'FFFF'0000'0000ULL;
   const auto seed = static_cast<std::uint64_t>(c.seed) * 1'000'003 +
                     static_cast<std::uint64_t>(store.game_count()) + named;
   const selfplay::WorkerReport r = selfplay::run_selfplay(
@@ -363,6 +364,9 @@ int loop(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   return 0;
 }
 
+// How often a following worker asks the store for a newer net.
+constexpr int kFollowPollSeconds = 2;
+
 // `arbor selfplay --follow`: a fleet worker, until it is stopped (any
 // signal: only whole games are ever stored). Rounds of up to --games games
 // with the newest promoted generation; a newer one (looked for every few
@@ -370,9 +374,6 @@ int loop(selfplay::Store& store, const ZeroConfig& c, const S& start) {
 // A store that fails (a server restarting, the network) is reported, and
 // the worker opens it again after a back-off of 1, 2, 4 ... 60 s; games
 // that were reported stored stay stored.
-// How often a following worker asks the store for a newer net.
-constexpr int kFollowPollSeconds = 2;
-
 template <Game S>
 int follow(const ZeroConfig& c, const S& start) {
   for (int failures = 0;;) {

@@ -103,6 +103,7 @@ template <class F>
 void PgConnection::write(F&& body) {
   for (int attempt = 0;; ++attempt) {
     exec("BEGIN");
+    transient_ = false;  // only this attempt's failure may call for another
     try {
       body();
       exec("COMMIT");

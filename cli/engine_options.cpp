@@ -36,6 +36,9 @@ void check_engine_settings(const Options& options, EngineSettings& e, const std:
   if (e.engine != "random" && e.playouts == 0 && e.seconds == 0.0)
     throw ConfigError(prefix + "playouts and " + prefix +
                       "seconds are both 0: the search would never stop");
+  if (e.root == "gumbel" && e.playouts == 0)
+    throw ConfigError(prefix + "root gumbel needs " + prefix +
+                      "playouts: sequential halving spends a budget it knows in advance");
 }
 
 }  // namespace arbor::cli

@@ -246,7 +246,7 @@ Command add_report_command(CLI::App& parent) {
   opts->add("max-generations", &cfg->max_generations, "Generations measured, evenly spread", 2,
             100000);
   opts->add("seed", &cfg->seed, "Seed of the games", 0, std::numeric_limits<std::int64_t>::max());
-  add_search_options(*opts, cfg->search, "", kKnobsPuct | kKnobsExpand | kKnobsMemory);
+  add_search_options(*opts, cfg->search, "", kKnobsPuct | kKnobsExpand | kKnobsMemory | kKnobsRoot);
   return {app, [=] {
             opts->resolve();
             if (opts->print_config_if_requested()) return 0;

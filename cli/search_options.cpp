@@ -33,6 +33,18 @@ void add_search_options(Options& options, SearchOptions& s, const std::string& p
     options.add(prefix + "dirichlet-alpha", &s.dirichlet_alpha,
                 "Dirichlet concentration (0: 10 / legal moves)", 0.0, 100.0);
   }
+  if (knobs & kKnobsRoot) {
+    options.add(prefix + "root", &s.root,
+                "The root's rule: as the tree's, or Gumbel AlphaZero's sequential halving (needs "
+                "--playouts or --visits; under a time limit alone the root is the tree's)",
+                {"tree", "gumbel"});
+    options.add(prefix + "gumbel-actions", &s.gumbel_actions,
+                "Actions the Gumbel root samples and halves (m)", 1, 4096);
+    options.add(prefix + "gumbel-noise", &s.gumbel_noise,
+                "Gumbel root: sample the m actions and the move by Gumbel noise (self-play's "
+                "default; off: the m best by prior and the best move, as in play, gating and "
+                "reports)");
+  }
   if (knobs & kKnobsThreads) options.add(prefix + "threads", &s.threads, "Search threads", 1, 256);
   if (knobs & kKnobsMemory)
     options.add(prefix + "max-memory-mb", &s.max_memory_mb, "Cap on the search tree, MiB", 1,
@@ -52,6 +64,9 @@ SearchConfig search_config_of(const SearchOptions& s, SelectionRule rule) {
   c.expand_visits = s.expand_visits;
   c.dirichlet_epsilon = static_cast<float>(s.dirichlet_epsilon);
   c.dirichlet_alpha = static_cast<float>(s.dirichlet_alpha);
+  c.root_rule = s.root == "gumbel" ? RootRule::kGumbel : RootRule::kTree;
+  c.gumbel_actions = s.gumbel_actions;
+  c.gumbel_noise = s.gumbel_noise;
   c.threads = s.threads;
   c.max_memory = static_cast<std::size_t>(s.max_memory_mb) << 20;
   c.seed = static_cast<std::uint64_t>(s.seed);
@@ -67,6 +82,9 @@ SearchOptions search_options_of(const SearchConfig& c) {
   s.expand_visits = c.expand_visits;
   s.dirichlet_epsilon = c.dirichlet_epsilon;
   s.dirichlet_alpha = c.dirichlet_alpha;
+  s.root = c.root_rule == RootRule::kGumbel ? "gumbel" : "tree";
+  s.gumbel_actions = c.gumbel_actions;
+  s.gumbel_noise = c.gumbel_noise;
   s.threads = c.threads;
   s.max_memory_mb = static_cast<std::int64_t>(c.max_memory >> 20);
   s.seed = static_cast<std::int64_t>(c.seed);
@@ -80,6 +98,7 @@ SearchOptions selfplay_search_options() {
 SearchConfig noiseless_search_of(const SearchOptions& s) {
   SearchConfig c = search_config_of(s, SelectionRule::kPuct);
   c.dirichlet_epsilon = 0.0f;
+  c.gumbel_noise = false;
   c.threads = 1;
   return c;
 }

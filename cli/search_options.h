@@ -23,6 +23,9 @@ struct SearchOptions {
   int expand_visits = 1;
   double dirichlet_epsilon = 0.0;
   double dirichlet_alpha = 0.0;  // 0: 10 / legal moves
+  std::string root = "tree";     // the root's rule: tree | gumbel
+  int gumbel_actions = 16;
+  bool gumbel_noise = false;
   int threads = 1;
   std::int64_t max_memory_mb = 1024;
   std::int64_t seed = 1;
@@ -37,7 +40,8 @@ enum SearchKnobs : unsigned {
   kKnobsThreads = 16,  // threads (search threads on one tree)
   kKnobsMemory = 32,   // max-memory-mb
   kKnobsSeed = 64,
-  kKnobsAll = 127,
+  kKnobsRoot = 128,  // root, gumbel-actions, gumbel-noise
+  kKnobsAll = 255,
 };
 
 // Registers --{prefix}c-puct, --{prefix}fpu, ... for the knobs named.

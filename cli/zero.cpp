@@ -100,7 +100,8 @@ void add_selfplay(Options& o, ZeroConfig& c) {
         "Calibrate the resign threshold so that at most this share of the no-resign games would "
         "have resigned wrongly (0: keep --resign-value)",
         0.0, 1.0);
-  add_search_options(o, c.search, "", kKnobsPuct | kKnobsExpand | kKnobsNoise | kKnobsMemory);
+  add_search_options(o, c.search, "",
+                     kKnobsPuct | kKnobsExpand | kKnobsNoise | kKnobsMemory | kKnobsRoot);
 }
 void add_train(Options& o, ZeroConfig& c) {
   o.add("steps", &c.steps, "Training steps", 1, 100'000'000);
@@ -125,7 +126,8 @@ void add_gate(Options& o, ZeroConfig& c, bool bind_search) {
         0, 100000);
   o.add("gate-visits", &c.gate_visits, "Visits per move in gating", 1, 1'000'000);
   o.add("threshold", &c.threshold, "Score the candidate needs to be promoted", 0.0, 1.0);
-  if (bind_search) add_search_options(o, c.search, "", kKnobsPuct | kKnobsExpand | kKnobsMemory);
+  if (bind_search)
+    add_search_options(o, c.search, "", kKnobsPuct | kKnobsExpand | kKnobsMemory | kKnobsRoot);
 }
 
 std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
@@ -203,6 +205,8 @@ int selfplay_phase(selfplay::Store& store, const ZeroConfig& c, const S& start,
   auto cache = std::make_shared<EvalCache>(1 << 16);
   selfplay::SelfplayConfig sc;
   sc.search = search_config_of(c.search, SelectionRule::kPuct);
+  // The Gumbel root explores by its own noise (the paper adds no Dirichlet).
+  if (sc.search.root_rule == RootRule::kGumbel) sc.search.dirichlet_epsilon = 0.0f;
   sc.visits = c.visits;
   sc.temperature_moves = c.temperature_moves;
   sc.fast_share = c.fast_share;

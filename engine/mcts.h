@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <string>
@@ -25,6 +26,7 @@
 #include "core/check.h"
 #include "core/log.h"
 #include "engine/evaluator.h"
+#include "engine/gumbel.h"
 #include "engine/node.h"
 #include "engine/search_config.h"
 
@@ -96,6 +98,8 @@ class Mcts {
     arena_full_.store(false);
     root_noised_ = false;
     root_tactics_done_ = false;
+    gumbel_.active = false;
+    root_value_known_ = false;
   }
 
   // Tree reuse: the child reached by `action` becomes the root, keeping its
@@ -117,6 +121,8 @@ class Mcts {
     root_state_ = next;
     root_noised_ = false;
     root_tactics_done_ = false;
+    gumbel_.active = false;
+    root_value_known_ = false;
     arena_full_.store(false);
     return true;
   }
@@ -130,6 +136,7 @@ class Mcts {
     ARBOR_CHECK(root_ != NodeArena::kFull);
     const auto start = std::chrono::steady_clock::now();
     prepare_root();
+    prepare_gumbel(limits.playouts);
     // The playout budget is claimed in small chunks, and completions are
     // counted per worker: one shared counter touched by every playout costs
     // two-thread scaling measurably.
@@ -216,6 +223,14 @@ class Mcts {
                        if (a.proven != b.proven) return a.proven > b.proven;
                        return a.visits != b.visits ? a.visits > b.visits : a.q > b.q;
                      });
+    // Under the Gumbel root the move is the halving's survivor, not the
+    // most visited child (a proven win still comes first).
+    if (const int pick = gumbel_choice(); pick >= 0 && s.children.front().proven <= 0) {
+      const auto action = arena_[root.first_child + static_cast<std::uint32_t>(pick)].action;
+      const auto it = std::find_if(s.children.begin(), s.children.end(),
+                                   [&](const ChildInfo& c) { return c.action == action; });
+      std::rotate(s.children.begin(), it, it + 1);
+    }
     for (std::uint32_t index = root_; s.pv.size() < 64;) {
       const Node& n = arena_[index];
       if (!n.expanded() || n.num_children == 0) break;
@@ -245,8 +260,35 @@ class Mcts {
     return pi;
   }
 
-  // The move to play: the best by visits (proven wins first) at temperature
-  // 0, otherwise sampled with probability proportional to N^(1/temperature).
+  // The policy a net learns from this search: Gumbel's improved policy
+  // when the last search used the Gumbel root, else the visit distribution.
+  std::vector<float> policy_target() const {
+    if (!gumbel_.active) return visit_policy();
+    std::vector<float> pi(static_cast<std::size_t>(root_state_.num_actions()), 0.0f);
+    const RootStats r = root_stats();
+    std::vector<float> improved(r.prior.size());
+    gumbel::improved_policy(gumbel_value(), r.prior, r.visits, r.q, config_.gumbel_c_visit,
+                            config_.gumbel_c_scale, improved);
+    const Node& root = arena_[root_];
+    for (std::uint32_t i = 0; i < root.num_children; ++i)
+      pi[static_cast<std::size_t>(arena_[root.first_child + i].action)] = improved[i];
+    return pi;
+  }
+
+  // Whether the last search ran the Gumbel root (it needs a playout budget).
+  bool used_gumbel() const { return gumbel_.active; }
+  // The Gumbel noise and log prior of each root child, in child order (for tests).
+  const std::vector<float>& gumbel_base() const { return gumbel_.base; }
+  // The root's value by the evaluator, for the mover, that stands in for
+  // unvisited children's Q under the Gumbel root.
+  float gumbel_value() const {
+    return root_value_known_ ? root_value_ : -arena_[root_].mean_value();
+  }
+
+  // The move to play: the best by visits (proven wins first; under the
+  // Gumbel root, the halving's survivor) at temperature 0, otherwise sampled
+  // with probability proportional to N^(1/temperature) (as the Gumbel
+  // paper's Go runs did in their first moves).
   Action choose_action(float temperature, Rng& rng) const {
     const SearchSummary s = summary();
     if (s.children.empty()) return kNoAction;
@@ -337,7 +379,7 @@ class Mcts {
         break;
       }
       const int to_move = state.to_move();
-      index = select_child(node);
+      index = index == root_ && gumbel_.active ? select_gumbel_child() : select_child(node);
       arena_[index].virtual_loss.fetch_add(1, std::memory_order_relaxed);
       state.apply(static_cast<Action>(arena_[index].action));
       w.path.push_back({index, to_move});
@@ -373,6 +415,10 @@ class Mcts {
     if constexpr (E::kGivesPriors) {
       *value =
           evaluator_.evaluate(state, w.actions, std::span<float>(w.priors.data(), count), w.rng);
+      if (index == root_) {
+        root_value_ = (*value)[root_state_.to_move()];
+        root_value_known_ = true;
+      }
     } else {
       // Unvisited children are tried in random order, not move-generator order.
       for (std::uint32_t i = count; i > 1; --i)
@@ -506,6 +552,152 @@ class Mcts {
     }
   }
 
+  // The Gumbel root for a search of `budget` playouts: the root expanded,
+  // the noise drawn, the m best children by noise + log prior considered
+  // (proven losses last), and the halving schedule. Inactive without a
+  // budget (a search by time alone) or a move to choose.
+  void prepare_gumbel(int budget) {
+    gumbel_.active = false;
+    if (config_.root_rule != RootRule::kGumbel || budget <= 0 || root_state_.is_terminal()) return;
+    Node& root = arena_[root_];
+    if (!root.expanded()) {
+      Returns ignored{};
+      if (!try_expand(root, root_, root_state_, workers_[0], &ignored)) return;
+    }
+    const std::uint32_t k = root.num_children;
+    if (k == 0) return;
+    if constexpr (E::kGivesPriors) {
+      if (!root_value_known_) {  // a root kept from the last move: ask the evaluator once
+        Worker& w = workers_[0];
+        search_actions(root_state_, w.actions);
+        w.priors.resize(w.actions.size());
+        const Returns r = evaluator_.evaluate(root_state_, w.actions, w.priors, w.rng);
+        root_value_ = r[root_state_.to_move()];
+        root_value_known_ = true;
+      }
+    }
+    gumbel_.base.assign(k, 0.0f);
+    gumbel_.started.assign(k, 0);
+    gumbel_.considered.assign(k, 0);
+    std::vector<std::uint32_t> order(k);
+    int not_lost = 0;
+    for (std::uint32_t i = 0; i < k; ++i) {
+      const Node& c = arena_[root.first_child + i];
+      gumbel_.base[i] =
+          gumbel::logit_of(c.prior) + (config_.gumbel_noise ? gumbel::sample(rng_) : 0.0f);
+      order[i] = i;
+      not_lost += !(config_.solver && c.proven.load() < 0);
+    }
+    const auto lost = [&](std::uint32_t i) {
+      return config_.solver && arena_[root.first_child + i].proven.load() < 0;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      if (lost(a) != lost(b)) return lost(b);
+      return gumbel_.base[a] > gumbel_.base[b];
+    });
+    const int m = std::min(config_.gumbel_actions, not_lost > 0 ? not_lost : static_cast<int>(k));
+    for (int i = 0; i < m; ++i) gumbel_.considered[order[static_cast<std::size_t>(i)]] = 1;
+    gumbel_.schedule = gumbel::halving_schedule(budget, m);
+    gumbel_.next = 0;
+    gumbel_.active = true;
+  }
+
+  struct RootStats {
+    std::vector<float> prior, q;
+    std::vector<int> visits;
+  };
+  RootStats root_stats() const {
+    const Node& root = arena_[root_];
+    RootStats r;
+    for (std::uint32_t i = 0; i < root.num_children; ++i) {
+      const Node& c = arena_[root.first_child + i];
+      r.prior.push_back(c.prior);
+      r.q.push_back(c.mean_value());
+      r.visits.push_back(c.visits());
+    }
+    return r;
+  }
+
+  // noise + log prior + sigma(completed Q) of each root child; a proven
+  // loss far below the rest.
+  std::vector<float> gumbel_scores() const {
+    const RootStats r = root_stats();
+    std::vector<float> score(r.q.size());
+    gumbel::transformed_q(gumbel_value(), r.prior, r.visits, r.q, config_.gumbel_c_visit,
+                          config_.gumbel_c_scale, score);
+    const Node& root = arena_[root_];
+    for (std::size_t i = 0; i < score.size(); ++i) {
+      score[i] += gumbel_.base[i];
+      if (config_.solver && arena_[root.first_child + static_cast<std::uint32_t>(i)].proven.load(
+                                std::memory_order_relaxed) < 0)
+        score[i] -= 1e6f;
+    }
+    return score;
+  }
+
+  // Which root children are still in the running: the considered ones,
+  // less those proven lost since (unless every one is).
+  std::vector<char> gumbel_running() const {
+    std::vector<char> running = gumbel_.considered;
+    if (!config_.solver) return running;
+    const Node& root = arena_[root_];
+    bool any = false;
+    for (std::size_t i = 0; i < running.size(); ++i) {
+      const auto& c = arena_[root.first_child + static_cast<std::uint32_t>(i)];
+      running[i] = running[i] && c.proven.load(std::memory_order_relaxed) >= 0;
+      any = any || running[i];
+    }
+    return any ? running : gumbel_.considered;
+  }
+
+  // The root child of the next playout: the best-scoring child in the
+  // running with the visit count the schedule names (else the least visited).
+  std::uint32_t select_gumbel_child() {
+    const std::lock_guard lock(gumbel_.mutex);
+    const Node& root = arena_[root_];
+    if (config_.solver)
+      for (std::uint32_t i = 0; i < root.num_children; ++i)
+        if (arena_[root.first_child + i].proven.load(std::memory_order_relaxed) > 0)
+          return root.first_child + i;
+    const std::vector<float> score = gumbel_scores();
+    const std::vector<char> running = gumbel_running();
+    const std::size_t step = gumbel_.next++;
+    int target = step < gumbel_.schedule.size() ? gumbel_.schedule[step] : -1;
+    bool any = false;
+    for (std::size_t i = 0; i < score.size() && !any; ++i)
+      any = running[i] && gumbel_.started[i] == target;
+    if (!any) {
+      target = std::numeric_limits<int>::max();
+      for (std::size_t i = 0; i < score.size(); ++i)
+        if (running[i]) target = std::min(target, gumbel_.started[i]);
+    }
+    std::size_t best = score.size();
+    for (std::size_t i = 0; i < score.size(); ++i)
+      if (running[i] && gumbel_.started[i] == target &&
+          (best == score.size() || score[i] > score[best]))
+        best = i;
+    ++gumbel_.started[best];
+    return root.first_child + static_cast<std::uint32_t>(best);
+  }
+
+  // The move of the last Gumbel search: the best-scoring of the children in
+  // the running that this search visited most. -1 when the root was not
+  // Gumbel's.
+  int gumbel_choice() const {
+    if (!gumbel_.active) return -1;
+    const std::vector<float> score = gumbel_scores();
+    const std::vector<char> running = gumbel_running();
+    int most = -1;
+    for (std::size_t i = 0; i < score.size(); ++i)
+      if (running[i]) most = std::max(most, gumbel_.started[i]);
+    int best = -1;
+    for (std::size_t i = 0; i < score.size(); ++i)
+      if (running[i] && gumbel_.started[i] == most &&
+          (best < 0 || score[i] > score[static_cast<std::size_t>(best)]))
+        best = static_cast<int>(i);
+    return best;
+  }
+
   // Copies the subtree under `child` (breadth first) to the free end of the
   // arena, then moves it to the front. Needs free room for the subtree;
   // without it the tree is dropped.
@@ -564,6 +756,19 @@ class Mcts {
   std::atomic<bool> arena_full_{false};
   bool root_noised_ = false;
   bool root_tactics_done_ = false;  // prove_root_tactics ran for this root
+  // The evaluator's value of the root for its mover (Gumbel's v-hat).
+  float root_value_ = 0.0f;
+  bool root_value_known_ = false;
+  // The Gumbel root of the last search, per root child (in child order).
+  struct GumbelRoot {
+    bool active = false;
+    std::vector<float> base;       // noise + log prior
+    std::vector<char> considered;  // among the m sampled
+    std::vector<int> started;      // playouts of this search sent into it
+    std::vector<int> schedule;
+    std::size_t next = 0;  // playouts of this search so far
+    std::mutex mutex;      // root selection under several threads
+  } gumbel_;
   std::vector<Worker> workers_;
 };
 

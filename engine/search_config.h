@@ -11,6 +11,17 @@ namespace arbor {
 
 enum class SelectionRule { kUcb1, kPuct };
 
+// How the root picks the child each playout goes to.
+enum class RootRule {
+  kTree,  // as every other node does (SelectionRule)
+  // Gumbel AlphaZero (Danihelka et al., ICLR 2022): the playout budget is
+  // spent by sequential halving over the m best of Gumbel noise + log prior,
+  // the move is the survivor with the best noise + log prior + sigma(Q), and
+  // the policy target is softmax(log prior + sigma(completed Q)). It needs a
+  // playout budget: a search limited by time alone keeps the tree rule.
+  kGumbel,
+};
+
 // Value of an unvisited child under PUCT (first-play urgency).
 enum class FirstPlay {
   kParentMinus,  // the parent's Q minus fpu_reduction (Leela Zero, KataGo)
@@ -32,6 +43,15 @@ struct SearchConfig {
   // it off; alpha 0 means 10 / (number of legal moves).
   float dirichlet_epsilon = 0.0f;
   float dirichlet_alpha = 0.0f;
+  RootRule root_rule = RootRule::kTree;
+  int gumbel_actions = 16;  // m: the actions sampled at the root
+  // Sample the m actions and the move by Gumbel noise (self-play); off,
+  // the m best by prior and the best move (play).
+  bool gumbel_noise = false;
+  // sigma(q) = (c_visit + max N) * c_scale * q, q mapped to [0, 1]: the
+  // paper's constants, which let Q outweigh the prior as visits grow.
+  float gumbel_c_visit = 50.0f;
+  float gumbel_c_scale = 0.1f;
   // MCTS-solver: prove wins and losses from terminal states upwards.
   bool solver = true;
   int threads = 1;
@@ -49,6 +69,9 @@ inline std::string SearchConfig::validate() const {
   if (!(dirichlet_epsilon >= 0.0f && dirichlet_epsilon <= 1.0f))
     return "dirichlet_epsilon must be in [0, 1]";
   if (!(dirichlet_alpha >= 0.0f)) return "dirichlet_alpha must be >= 0";
+  if (gumbel_actions < 1 || gumbel_actions > 4096) return "gumbel_actions must be in [1, 4096]";
+  if (!(gumbel_c_visit >= 0.0f) || !(gumbel_c_scale >= 0.0f))
+    return "gumbel_c_visit and gumbel_c_scale must be >= 0";
   if (threads < 1 || threads > 256) return "threads must be in [1, 256]";
   if (max_memory < 1024) return "max_memory must be at least 1 KiB";
   return {};

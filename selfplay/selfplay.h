@@ -21,11 +21,13 @@
 namespace arbor::selfplay {
 
 // PUCT with AlphaZero's root noise (a quarter of the prior, alpha 10 /
-// legal moves) and a 256 MiB tree: several games search at once.
+// legal moves; under the Gumbel root, its Gumbel noise instead) and a
+// 256 MiB tree: several games search at once.
 inline SearchConfig default_selfplay_search() {
   SearchConfig sc;
   sc.rule = SelectionRule::kPuct;
   sc.dirichlet_epsilon = 0.25f;
+  sc.gumbel_noise = true;
   sc.max_memory = std::size_t{256} << 20;
   return sc;
 }
@@ -34,7 +36,9 @@ struct SelfplayConfig {
   int visits = 200;
   // Each game's search; its seed and threads are set per game.
   SearchConfig search = default_selfplay_search();
-  int temperature_moves = 8;  // tau = 1 for these plies, then the most visited move
+  // tau = 1 for these plies, then the most visited move (the Gumbel root
+  // samples by its noise instead).
+  int temperature_moves = 8;
   // Resign when the root value for the mover stays below this; a share of
   // games never resigns, to measure how often resigning would have been wrong.
   float resign_value = -0.95f;
@@ -98,7 +102,7 @@ PlayedGame play_game(const S& start, const SelfplayConfig& cfg, const Eval& eval
             sample.policy.emplace_back(static_cast<int>(c.action),
                                        1.0f / static_cast<float>(proven_wins));
       } else {
-        const std::vector<float> pi = mcts.visit_policy();
+        const std::vector<float> pi = mcts.policy_target();
         for (std::size_t a = 0; a < pi.size(); ++a)
           if (pi[a] > 0) sample.policy.emplace_back(static_cast<int>(a), pi[a]);
       }

@@ -71,6 +71,10 @@ TEST(Cli, OutOfRangeValueNamesTheKey) {
   const auto never = run_process({kArbor, "play", "--playouts", "0"});
   EXPECT_EQ(never.exit_code, 2);
   EXPECT_NE(never.err.find("playouts and seconds are both 0"), std::string::npos) << never.err;
+  const auto timed =
+      run_process({kArbor, "play", "--root", "gumbel", "--playouts", "0", "--seconds", "1"}, "");
+  EXPECT_EQ(timed.exit_code, 2);
+  EXPECT_NE(timed.err.find("root gumbel needs playouts"), std::string::npos) << timed.err;
   const auto c = run_process({kArbor, "play", "--game", "chess"});
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find("game: 'chess' is not one of"), std::string::npos) << c.err;
@@ -260,7 +264,8 @@ TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
       {"c-puct", "2.5"},          {"fpu", "loss"},
       {"fpu-reduction", "0.125"}, {"dirichlet-epsilon", "0.375"},
       {"dirichlet-alpha", "0.5"}, {"expand-visits", "3"},
-      {"max-memory-mb", "77"}};
+      {"max-memory-mb", "77"},    {"root", "gumbel"},
+      {"gumbel-actions", "8"}};
   for (const auto& [command, prefix] : commands) {
     std::vector<std::string> argv{kArbor, command, "--print-config"};
     const bool no_noise = command == "gate" || command == "report";  // no noise in these games
@@ -274,8 +279,8 @@ TEST(Cli, EverySubcommandThatSearchesTakesTheSameSearchFlags) {
     ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
     for (const auto& [key, value] : knobs) {
       if (no_noise && key.rfind("dirichlet", 0) == 0) continue;
-      const std::string line =
-          prefix + key + " = " + (key == "fpu" ? "'" + value + "'" : value) + "\n";
+      const bool text = key == "fpu" || key == "root";
+      const std::string line = prefix + key + " = " + (text ? "'" + value + "'" : value) + "\n";
       EXPECT_NE(r.out.find(line), std::string::npos) << command << " lacks " << line << r.out;
     }
   }
@@ -303,6 +308,10 @@ TEST(Cli, GtpSearchFlagsReachTheSearch) {
   EXPECT_EQ(base, chosen({"--c-puct", "1.5"}));
   EXPECT_NE(base, chosen({"--c-puct", "0.05"}));
   EXPECT_NE(base, chosen({"--fpu", "loss"}));
+  const std::string gumbel = chosen({"--root", "gumbel"});
+  EXPECT_NE(base, gumbel);
+  EXPECT_EQ(gumbel, chosen({"--root", "gumbel", "--gumbel-actions", "16"}));
+  EXPECT_NE(gumbel, chosen({"--root", "gumbel", "--gumbel-actions", "4"}));
 }
 
 // --engine zero and --engine alphago without their weight files play the

@@ -1,4 +1,4 @@
-arbor_test(engine_mcts_test mcts_test.cpp root_test.cpp search_theory_test.cpp)
+arbor_test(engine_mcts_test mcts_test.cpp root_test.cpp search_theory_test.cpp gumbel_test.cpp)
 target_link_libraries(engine_mcts_test PRIVATE arbor_engine)
 arbor_test(engine_solver_agreement_test solver_agreement_test.cpp)
 target_link_libraries(engine_solver_agreement_test PRIVATE arbor_engine)

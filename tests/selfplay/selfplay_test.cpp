@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <set>
 
 #include "engine/evaluator.h"
 #include "games/tictactoe.h"
@@ -56,6 +57,47 @@ TEST(RunSelfplay, ABatchStoppedBeforeItsEndIsItsFirstGamesWithoutAGap) {
   const auto games = stored(*store);
   ASSERT_EQ(static_cast<int>(games.size()), r.games);
   for (std::size_t i = 0; i < games.size(); ++i) EXPECT_EQ(games[i].first, 70 + i);
+}
+
+TEST(PlayGame, UnderTheGumbelRootTargetsTheImprovedPolicyAndSamplesByItsNoise) {
+  SelfplayConfig c = quick();
+  c.visits = 8;  // fewer than the moves: a visit count could not cover them
+  c.temperature_moves = 0;
+  c.search.root_rule = RootRule::kGumbel;
+  c.search.dirichlet_epsilon = 0;
+  c.search.max_memory = std::size_t{1} << 20;
+  std::set<int> openings;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const PlayedGame g = play_game(tictactoe::State{}, c, UniformEvaluator{}, seed);
+    openings.insert(g.record.moves.front());
+    tictactoe::State state;
+    std::size_t next = 0;
+    for (std::size_t ply = 0; ply < g.record.moves.size(); ++ply) {
+      if (next < g.record.samples.size() && g.record.samples[next].ply == static_cast<int>(ply)) {
+        const SampleRecord& sample = g.record.samples[next++];
+        ActionList legal;
+        state.legal_actions(legal);
+        float total = 0;
+        for (const auto& [action, p] : sample.policy) {
+          EXPECT_TRUE(state.is_legal(action));
+          total += p;
+        }
+        EXPECT_NEAR(total, 1.0f, 1e-5f);
+        // Every legal move has mass, unless the target is the proven wins
+        // (uniform over them).
+        if (sample.policy.size() != legal.size()) {
+          for (const auto& [action, p] : sample.policy)
+            EXPECT_FLOAT_EQ(p, 1.0f / static_cast<float>(sample.policy.size()));
+        }
+      }
+      state.apply(g.record.moves[ply]);
+    }
+    EXPECT_EQ(next, g.record.samples.size());
+    EXPECT_EQ(play_game(tictactoe::State{}, c, UniformEvaluator{}, seed).record.moves,
+              g.record.moves);
+  }
+  // No temperature, yet the first move varies: the noise samples it.
+  EXPECT_GE(openings.size(), 3u);
 }
 
 }  // namespace

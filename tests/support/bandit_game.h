@@ -1,5 +1,5 @@
 // A K-armed bandit as a one-move game, for testing selection rules: the
-// root offers K arms; after a pull the game waits at a leaf that the search
+// root offers K arms (4 unless given); after a pull the game waits at a leaf that the search
 // never expands, and BanditEvaluator pays the puller 1 with probability
 // p[arm], else 0 (mapped to +1 / -1 for the search).
 #pragma once
@@ -13,22 +13,22 @@ namespace arbor::testing {
 class BanditState : public PerfectInformation<BanditState> {
  public:
   static constexpr std::string_view kName = "bandit";
-  static constexpr int kArms = 4;
+  explicit BanditState(int arms = 4) : arms_(arms) {}
   int to_move() const { return pulled_ < 0 ? 0 : 1; }
   void legal_actions(ActionList& out) const {
     out.clear();
     if (pulled_ < 0)
-      for (int a = 0; a < kArms; ++a) out.push_back(a);
+      for (int a = 0; a < arms_; ++a) out.push_back(a);
     else
       out.push_back(0);  // a dummy move the search never reaches
   }
-  bool is_legal(Action a) const { return a >= 0 && (pulled_ < 0 ? a < kArms : a == 0); }
+  bool is_legal(Action a) const { return a >= 0 && (pulled_ < 0 ? a < arms_ : a == 0); }
   void apply(Action a) { pulled_ = pulled_ < 0 ? a : pulled_; }
   bool is_terminal() const { return false; }
   Returns returns() const { return kDraw; }
   std::uint64_t hash() const { return static_cast<std::uint64_t>(pulled_ + 1); }
   std::uint64_t compute_hash() const { return hash(); }
-  int num_actions() const { return kArms; }
+  int num_actions() const { return arms_; }
   PlaneShape plane_shape() const { return {1, 1, 1}; }
   void encode(std::span<float> planes) const { planes[0] = static_cast<float>(pulled_); }
   int num_symmetries() const { return 1; }
@@ -41,6 +41,7 @@ class BanditState : public PerfectInformation<BanditState> {
   bool operator==(const BanditState&) const = default;
 
  private:
+  int arms_;
   int pulled_ = -1;
 };
 

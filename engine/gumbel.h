@@ -56,7 +56,7 @@ inline std::vector<int> halving_schedule(int budget, int considered) {
 }
 
 // sigma of the paper: (c_visit + max_b N(b)) * c_scale * q, for a q already
-// rescaled to [0, 1] (see rescaled()).
+// rescaled to [0, 1] (see rescale()).
 inline float sigma(float q01, int max_visits, float c_visit, float c_scale) {
   return (c_visit + static_cast<float>(max_visits)) * c_scale * q01;
 }

@@ -265,7 +265,8 @@ class Mcts {
   std::vector<float> policy_target() const {
     if (!gumbel_.active) return visit_policy();
     std::vector<float> pi(static_cast<std::size_t>(root_state_.num_actions()), 0.0f);
-    const RootStats r = root_stats();
+    RootStats r;
+    fill_root_stats(r);
     std::vector<float> improved(r.prior.size());
     gumbel::improved_policy(gumbel_value(), r.prior, r.visits, r.q, config_.gumbel_c_visit,
                             config_.gumbel_c_scale, improved);
@@ -500,15 +501,21 @@ class Mcts {
     return best;
   }
 
+  // Expands the root before any playout (its evaluation is not backed up).
+  // False when it cannot be (the arena is full).
+  bool expand_root_now() {
+    Node& root = arena_[root_];
+    if (root.expanded()) return true;
+    Returns ignored{};
+    return try_expand(root, root_, root_state_, workers_[0], &ignored);
+  }
+
   void prepare_root() {
     prove_root_tactics();
     if (config_.dirichlet_epsilon <= 0.0f || root_noised_) return;
+    // Expand now so the noise lands on the first playouts too.
+    if (!expand_root_now()) return;
     Node& root = arena_[root_];
-    if (!root.expanded()) {
-      // Expand now so the noise lands on the first playouts too.
-      Returns ignored{};
-      if (!try_expand(root, root_, root_state_, workers_[0], &ignored)) return;
-    }
     const std::uint32_t k = root.num_children;
     if (k == 0) return;
     const float alpha =
@@ -538,11 +545,7 @@ class Mcts {
       Node& root = arena_[root_];
       if (root.proven.load() != 0 || root_state_.is_terminal()) return;
       const std::optional<Action> win = root_state_.forced_win();
-      if (!win) return;
-      if (!root.expanded()) {
-        Returns ignored{};
-        if (!try_expand(root, root_, root_state_, workers_[0], &ignored)) return;
-      }
+      if (!win || !expand_root_now()) return;
       for (std::uint32_t i = 0; i < root.num_children; ++i) {
         Node& c = arena_[root.first_child + i];
         if (c.action != *win) continue;
@@ -559,11 +562,8 @@ class Mcts {
   void prepare_gumbel(int budget) {
     gumbel_.active = false;
     if (config_.root_rule != RootRule::kGumbel || budget <= 0 || root_state_.is_terminal()) return;
+    if (!expand_root_now()) return;
     Node& root = arena_[root_];
-    if (!root.expanded()) {
-      Returns ignored{};
-      if (!try_expand(root, root_, root_state_, workers_[0], &ignored)) return;
-    }
     const std::uint32_t k = root.num_children;
     if (k == 0) return;
     if constexpr (E::kGivesPriors) {
@@ -602,52 +602,60 @@ class Mcts {
     gumbel_.active = true;
   }
 
+  // The root children's priors, Q and visits, in child order.
   struct RootStats {
     std::vector<float> prior, q;
     std::vector<int> visits;
   };
-  RootStats root_stats() const {
+  void fill_root_stats(RootStats& r) const {
     const Node& root = arena_[root_];
-    RootStats r;
+    r.prior.clear(), r.q.clear(), r.visits.clear();
     for (std::uint32_t i = 0; i < root.num_children; ++i) {
       const Node& c = arena_[root.first_child + i];
       r.prior.push_back(c.prior);
       r.q.push_back(c.mean_value());
       r.visits.push_back(c.visits());
     }
-    return r;
   }
 
-  // noise + log prior + sigma(completed Q) of each root child; a proven
-  // loss far below the rest.
-  std::vector<float> gumbel_scores() const {
-    const RootStats r = root_stats();
-    std::vector<float> score(r.q.size());
+  // What a Gumbel decision reads: the root's statistics, each child's
+  // score and whether it is still in the running. The search keeps one
+  // (under the root's mutex), so a root playout allocates nothing.
+  struct GumbelView {
+    RootStats stats;
+    std::vector<float> score;   // noise + log prior + sigma(completed Q); a proven loss far below
+    std::vector<char> running;  // considered, less those proven lost since (unless every one is)
+  };
+  void fill_gumbel_view(GumbelView& v) const {
+    fill_root_stats(v.stats);
+    const RootStats& r = v.stats;
+    v.score.resize(r.q.size());
     gumbel::transformed_q(gumbel_value(), r.prior, r.visits, r.q, config_.gumbel_c_visit,
-                          config_.gumbel_c_scale, score);
+                          config_.gumbel_c_scale, v.score);
     const Node& root = arena_[root_];
-    for (std::size_t i = 0; i < score.size(); ++i) {
-      score[i] += gumbel_.base[i];
-      if (config_.solver && arena_[root.first_child + static_cast<std::uint32_t>(i)].proven.load(
-                                std::memory_order_relaxed) < 0)
-        score[i] -= 1e6f;
+    v.running = gumbel_.considered;
+    bool any = false;
+    for (std::size_t i = 0; i < v.score.size(); ++i) {
+      v.score[i] += gumbel_.base[i];
+      const bool lost =
+          config_.solver && arena_[root.first_child + static_cast<std::uint32_t>(i)].proven.load(
+                                std::memory_order_relaxed) < 0;
+      if (lost) v.score[i] -= 1e6f;
+      v.running[i] = v.running[i] && !lost;
+      any = any || v.running[i];
     }
-    return score;
+    if (!any) v.running = gumbel_.considered;
   }
 
-  // Which root children are still in the running: the considered ones,
-  // less those proven lost since (unless every one is).
-  std::vector<char> gumbel_running() const {
-    std::vector<char> running = gumbel_.considered;
-    if (!config_.solver) return running;
-    const Node& root = arena_[root_];
-    bool any = false;
-    for (std::size_t i = 0; i < running.size(); ++i) {
-      const auto& c = arena_[root.first_child + static_cast<std::uint32_t>(i)];
-      running[i] = running[i] && c.proven.load(std::memory_order_relaxed) >= 0;
-      any = any || running[i];
-    }
-    return any ? running : gumbel_.considered;
+  // The best-scoring child in the running that this search sent `started`
+  // playouts into; -1 when there is none.
+  int best_running_with(const GumbelView& v, int started) const {
+    int best = -1;
+    for (std::size_t i = 0; i < v.score.size(); ++i)
+      if (v.running[i] && gumbel_.started[i] == started &&
+          (best < 0 || v.score[i] > v.score[static_cast<std::size_t>(best)]))
+        best = static_cast<int>(i);
+    return best;
   }
 
   // The root child of the next playout: the best-scoring child in the
@@ -659,24 +667,17 @@ class Mcts {
       for (std::uint32_t i = 0; i < root.num_children; ++i)
         if (arena_[root.first_child + i].proven.load(std::memory_order_relaxed) > 0)
           return root.first_child + i;
-    const std::vector<float> score = gumbel_scores();
-    const std::vector<char> running = gumbel_running();
+    GumbelView& v = gumbel_.view;
+    fill_gumbel_view(v);
     const std::size_t step = gumbel_.next++;
-    int target = step < gumbel_.schedule.size() ? gumbel_.schedule[step] : -1;
-    bool any = false;
-    for (std::size_t i = 0; i < score.size() && !any; ++i)
-      any = running[i] && gumbel_.started[i] == target;
-    if (!any) {
-      target = std::numeric_limits<int>::max();
-      for (std::size_t i = 0; i < score.size(); ++i)
-        if (running[i]) target = std::min(target, gumbel_.started[i]);
+    int best = step < gumbel_.schedule.size() ? best_running_with(v, gumbel_.schedule[step]) : -1;
+    if (best < 0) {
+      int least = std::numeric_limits<int>::max();
+      for (std::size_t i = 0; i < v.running.size(); ++i)
+        if (v.running[i]) least = std::min(least, gumbel_.started[i]);
+      best = best_running_with(v, least);
     }
-    std::size_t best = score.size();
-    for (std::size_t i = 0; i < score.size(); ++i)
-      if (running[i] && gumbel_.started[i] == target &&
-          (best == score.size() || score[i] > score[best]))
-        best = i;
-    ++gumbel_.started[best];
+    ++gumbel_.started[static_cast<std::size_t>(best)];
     return root.first_child + static_cast<std::uint32_t>(best);
   }
 
@@ -685,17 +686,12 @@ class Mcts {
   // Gumbel's.
   int gumbel_choice() const {
     if (!gumbel_.active) return -1;
-    const std::vector<float> score = gumbel_scores();
-    const std::vector<char> running = gumbel_running();
+    GumbelView v;
+    fill_gumbel_view(v);
     int most = -1;
-    for (std::size_t i = 0; i < score.size(); ++i)
-      if (running[i]) most = std::max(most, gumbel_.started[i]);
-    int best = -1;
-    for (std::size_t i = 0; i < score.size(); ++i)
-      if (running[i] && gumbel_.started[i] == most &&
-          (best < 0 || score[i] > score[static_cast<std::size_t>(best)]))
-        best = static_cast<int>(i);
-    return best;
+    for (std::size_t i = 0; i < v.running.size(); ++i)
+      if (v.running[i]) most = std::max(most, gumbel_.started[i]);
+    return best_running_with(v, most);
   }
 
   // Copies the subtree under `child` (breadth first) to the free end of the
@@ -768,6 +764,7 @@ class Mcts {
     std::vector<int> schedule;
     std::size_t next = 0;  // playouts of this search so far
     std::mutex mutex;      // root selection under several threads
+    GumbelView view;       // select_gumbel_child's buffers
   } gumbel_;
   std::vector<Worker> workers_;
 };

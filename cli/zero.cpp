@@ -40,6 +40,7 @@ struct ZeroConfig {
   GameChoice game{"tictactoe"};
   std::string preset = "tiny";
   std::string init_model;  // empty: generation 0 has fresh weights
+  bool aux_heads = false;  // generation 0 of a new run gets ownership and score heads
   std::int64_t seed = 1;
   // self-play
   int games = 20;
@@ -62,6 +63,8 @@ struct ZeroConfig {
   double l2 = 1e-4;
   double weight_decay = 0;
   double value_weight = 1.0;
+  double ownership_weight = 1.5;
+  double score_weight = 0.5;
   // gating
   int gate_games = 20;
   int gate_visits = 50;
@@ -85,6 +88,10 @@ void add_selfplay(Options& o, ZeroConfig& c) {
   o.add("init-model", &c.init_model,
         "Weight file copied as generation 0 of a new run instead of fresh weights (a warm start; "
         "its optimizer state is dropped)");
+  o.add("aux-heads", &c.aux_heads,
+        "Generation 0 of a new run gets the auxiliary heads, ownership and score, trained on the "
+        "final position of every game that ends on the board (grafted onto --init-model's net "
+        "when it has none)");
   o.add("games", &c.games, "Self-play games", 1, 10'000'000);
   o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
   o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
@@ -116,6 +123,14 @@ void add_train(Options& o, ZeroConfig& c) {
         1.0);
   o.add("value-weight", &c.value_weight,
         "Weight of the value loss (below 1 against over-fitting the few results of a small run)",
+        0.0, 100.0);
+  o.add("ownership-weight", &c.ownership_weight,
+        "Weight of the ownership loss (the mean over points of the squared error), for a net "
+        "with aux heads",
+        0.0, 100.0);
+  o.add("score-weight", &c.score_weight,
+        "Weight of the score loss (the squared error of the margin over the board's area), for "
+        "a net with aux heads",
         0.0, 100.0);
 }
 // `search` is bound by add_selfplay when the command plays self-play too.
@@ -173,12 +188,20 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
                    "head drawn afresh\n",
                    c.init_model.c_str());
     }
+    if (c.aux_heads && !init.net->config().aux_heads) {
+      Rng rng(static_cast<std::uint64_t>(c.seed) + 1);
+      init.net = nn::with_aux_heads(*init.net, rng);
+      how += " aux_heads=added";
+    }
     write_model(store, *init.net, nullptr, 0, c.db, start, true, how);
   } else {
     Rng rng(static_cast<std::uint64_t>(c.seed));
-    nn::PolicyValueNet<float> net(net_config_of(start, c.preset));
+    nn::NetConfig config = net_config_of(start, c.preset);
+    config.aux_heads = c.aux_heads ? 1 : 0;
+    nn::PolicyValueNet<float> net(config);
     net.init(rng);
-    write_model(store, net, nullptr, 0, c.db, start, true, "initial");
+    write_model(store, net, nullptr, 0, c.db, start, true,
+                c.aux_heads ? "initial aux_heads=1" : "initial");
   }
   return load_model(store, *store.best_model(), start);
 }
@@ -273,15 +296,21 @@ int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   tc.window = c.window;
   tc.l2 = c.l2;
   tc.value_weight = static_cast<float>(c.value_weight);
+  tc.ownership_weight = static_cast<float>(c.ownership_weight);
+  tc.score_weight = static_cast<float>(c.score_weight);
   Rng rng(static_cast<std::uint64_t>(c.seed) * 7919 + static_cast<std::uint64_t>(opt.steps()));
   const selfplay::TrainReport r =
       selfplay::train(start, store, *latest.net.net, opt, tc, rng, latest.row.id);
+  const bool aux = latest.net.net->config().aux_heads != 0;
   std::ostringstream metrics;
   metrics << "policy=" << r.last.policy << " value=" << r.last.value << " l2=" << r.last.l2;
+  if (aux) metrics << " ownership=" << r.last.ownership << " score=" << r.last.score;
   const int generation = next_generation(store);
   write_model(store, *latest.net.net, &opt, generation, c.db, start, false, metrics.str(), r.logs);
-  std::printf("train: generation %d -> %d, %d steps, last loss policy %.4f value %.4f l2 %.4f\n",
+  std::printf("train: generation %d -> %d, %d steps, last loss policy %.4f value %.4f l2 %.4f",
               latest.row.generation, generation, c.steps, r.last.policy, r.last.value, r.last.l2);
+  if (aux) std::printf(" ownership %.4f score %.4f", r.last.ownership, r.last.score);
+  std::printf("\n");
   return 0;
 }
 

@@ -66,6 +66,48 @@ template LossTerms policy_value_loss<double>(std::span<const double>, std::span<
                                              std::span<const std::uint8_t>, int, int,
                                              std::span<double>, std::span<double>);
 
+template <class T>
+void aux_loss(std::span<const T> ownership, std::span<const T> score,
+              std::span<const float> target_ownership, std::span<const float> target_score,
+              std::span<const float> mask, int n, int area, std::span<T> downership,
+              std::span<T> dscore, LossTerms& loss) {
+  const auto points = static_cast<std::size_t>(n) * area;
+  ARBOR_CHECK_EQ(ownership.size(), points);
+  ARBOR_CHECK_EQ(target_ownership.size(), points);
+  ARBOR_CHECK_EQ(downership.size(), points);
+  ARBOR_CHECK_EQ(score.size(), static_cast<std::size_t>(n));
+  ARBOR_CHECK_EQ(target_score.size(), static_cast<std::size_t>(n));
+  ARBOR_CHECK_EQ(dscore.size(), static_cast<std::size_t>(n));
+  ARBOR_CHECK_EQ(mask.size(), static_cast<std::size_t>(n));
+  loss.ownership = 0;
+  loss.score = 0;
+  for (int s = 0; s < n; ++s) {
+    const double m = mask[s];
+    double sum = 0;
+    for (int q = 0; q < area; ++q) {
+      const std::size_t i = static_cast<std::size_t>(s) * area + q;
+      const double err = static_cast<double>(ownership[i]) - target_ownership[i];
+      sum += err * err;
+      downership[i] = static_cast<T>(m * 2 * err / (static_cast<double>(n) * area));
+    }
+    loss.ownership += m * sum / area;
+    const double err = static_cast<double>(score[s]) - target_score[s];
+    loss.score += m * err * err;
+    dscore[s] = static_cast<T>(m * 2 * err / n);
+  }
+  loss.ownership /= n;
+  loss.score /= n;
+}
+
+template void aux_loss<float>(std::span<const float>, std::span<const float>,
+                              std::span<const float>, std::span<const float>,
+                              std::span<const float>, int, int, std::span<float>, std::span<float>,
+                              LossTerms&);
+template void aux_loss<double>(std::span<const double>, std::span<const double>,
+                               std::span<const float>, std::span<const float>,
+                               std::span<const float>, int, int, std::span<double>,
+                               std::span<double>, LossTerms&);
+
 void masked_softmax(std::span<const float> logits, std::span<const int> actions,
                     std::span<float> priors) {
   ARBOR_CHECK_EQ(priors.size(), actions.size());

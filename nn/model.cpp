@@ -108,6 +108,13 @@ PolicyValueNet<T>::PolicyValueNet(const NetConfig& config) : config_(config) {
   value_fc1_b_ = add("value.fc1.bias", {config_.value_hidden}, true, false);
   value_fc2_w_ = add("value.fc2.weight", {1, config_.value_hidden}, true, true);
   value_fc2_b_ = add("value.fc2.bias", {1}, true, false);
+  // After every other tensor, so that a net without them keeps its file layout.
+  if (config_.aux_heads) {
+    ownership_w_ = add("ownership.conv.weight", {1, c, 1, 1}, true, true);
+    ownership_b_ = add("ownership.bias", {1}, true, false);
+    score_w_ = add("score.fc.weight", {1, config_.value_hidden}, true, true);
+    score_b_ = add("score.fc.bias", {1}, true, false);
+  }
   weights_changed();
 }
 
@@ -115,8 +122,11 @@ template <class T>
 void PolicyValueNet<T>::init_tensor(Tensor<T>& t, Rng& rng) {
   std::size_t fan_in = 1;
   for (std::size_t d = 1; d < t.shape.size(); ++d) fan_in *= static_cast<std::size_t>(t.shape[d]);
-  // tanh after value.fc2: unit gain; ReLU elsewhere: He's factor 2.
-  const double gain = t.name == "value.fc2.weight" ? 1.0 : 2.0;
+  // tanh or linear after value.fc2 and the aux heads: unit gain; ReLU
+  // elsewhere: He's factor 2.
+  const bool relu_after = t.name != "value.fc2.weight" && !t.name.starts_with("ownership.") &&
+                          !t.name.starts_with("score.");
+  const double gain = relu_after ? 2.0 : 1.0;
   const double std = std::sqrt(gain / static_cast<double>(fan_in));
   for (T& v : t.value) v = static_cast<T>(std * normal(rng));
 }
@@ -286,12 +296,18 @@ void PolicyValueNet<T>::norm_backward(Norm& bn, Buffer<T>& dy, int rows, int cha
 
 template <class T>
 void PolicyValueNet<T>::forward(std::span<const T> inputs, int n, std::span<T> logits,
-                                std::span<T> values, bool training) {
+                                std::span<T> values, bool training, AuxSpans<T> aux) {
   const int area = config_.area(), planes = config_.input_planes, c = config_.channels;
   const int rows = n * area;
   ARBOR_CHECK_EQ(inputs.size(), static_cast<std::size_t>(n) * config_.input_size());
   ARBOR_CHECK_EQ(logits.size(), static_cast<std::size_t>(n) * config_.num_actions);
   ARBOR_CHECK_EQ(values.size(), static_cast<std::size_t>(n));
+  aux_ran_ = !aux.empty();
+  if (aux_ran_) {
+    ARBOR_CHECK(config_.aux_heads != 0);
+    ARBOR_CHECK_EQ(aux.ownership.size(), static_cast<std::size_t>(n) * area);
+    ARBOR_CHECK_EQ(aux.score.size(), static_cast<std::size_t>(n));
+  }
   n_ = n;
   // [n][planes][area] -> [n * area][planes]
   x0_.resize(static_cast<std::size_t>(rows) * planes);
@@ -353,15 +369,37 @@ void PolicyValueNet<T>::forward(std::span<const T> inputs, int n, std::span<T> l
     v_[s] = std::tanh(sum);
     values[s] = v_[s];
   }
+  if (!aux_ran_) return;
+  own_.resize(static_cast<std::size_t>(rows));
+  Map<T>(own_.data(), rows, 1).noalias() =
+      trunk * ConstMap<T>(tensors_[ownership_w_].value.data(), 1, c).transpose();
+  const T own_bias = tensors_[ownership_b_].value[0];
+  for (int r = 0; r < rows; ++r) {
+    own_[r] = std::tanh(own_[r] + own_bias);
+    aux.ownership[r] = own_[r];
+  }
+  const T* ws = tensors_[score_w_].value.data();
+  for (int s = 0; s < n; ++s) {
+    T sum = tensors_[score_b_].value[0];
+    for (int k = 0; k < hidden; ++k) sum += ws[k] * vh_[static_cast<std::size_t>(s) * hidden + k];
+    aux.score[s] = sum;
+  }
 }
 
 template <class T>
-void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> dvalues) {
+void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> dvalues,
+                                 AuxSpans<const T> daux) {
   const int n = n_, area = config_.area(), c = config_.channels, rows = n * area;
   const int pc = config_.policy_channels, vc = config_.value_channels, na = config_.num_actions;
   const int hidden = config_.value_hidden;
   ARBOR_CHECK_EQ(dlogits.size(), static_cast<std::size_t>(n) * na);
   ARBOR_CHECK_EQ(dvalues.size(), static_cast<std::size_t>(n));
+  const bool aux = !daux.empty();
+  if (aux) {
+    ARBOR_CHECK(aux_ran_);
+    ARBOR_CHECK_EQ(daux.ownership.size(), static_cast<std::size_t>(rows));
+    ARBOR_CHECK_EQ(daux.score.size(), static_cast<std::size_t>(n));
+  }
   const Buffer<T>& trunk_out = blocks_.empty() ? a0_ : blocks_.back().out;
   ConstMap<T> trunk(trunk_out.data(), rows, c);
   Buffer<T>& dtrunk = dtrunk_;
@@ -382,6 +420,19 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
       for (int k = 0; k < hidden; ++k) {
         dw2[k] += dpre[s] * vh_[static_cast<std::size_t>(s) * hidden + k];
         dh[static_cast<std::size_t>(s) * hidden + k] = dpre[s] * w2[k];
+      }
+    }
+    if (aux) {
+      // The score head reads the same hidden layer.
+      T* dws = tensors_[score_w_].grad.data();
+      const T* ws = tensors_[score_w_].value.data();
+      for (int s = 0; s < n; ++s) {
+        tensors_[score_b_].grad[0] += daux.score[s];
+        for (int k = 0; k < hidden; ++k) {
+          const auto i = static_cast<std::size_t>(s) * hidden + k;
+          dws[k] += daux.score[s] * vh_[i];
+          dh[i] += daux.score[s] * ws[k];
+        }
       }
     }
     relu_backward(dh, vh_);
@@ -415,6 +466,17 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
     Map<T>(tensors_[policy_conv_].grad.data(), pc, c).noalias() += dpc.transpose() * trunk;
     dtrunk_m.noalias() += dpc * ConstMap<T>(tensors_[policy_conv_].value.data(), pc, c);
   }
+  if (aux) {
+    Buffer<T>& down = down_;
+    down.resize(static_cast<std::size_t>(rows));
+    for (int r = 0; r < rows; ++r) {
+      down[r] = daux.ownership[r] * (T(1) - own_[r] * own_[r]);
+      tensors_[ownership_b_].grad[0] += down[r];
+    }
+    ConstMap<T> dom(down.data(), rows, 1);
+    Map<T>(tensors_[ownership_w_].grad.data(), 1, c).noalias() += dom.transpose() * trunk;
+    dtrunk_m.noalias() += dom * ConstMap<T>(tensors_[ownership_w_].value.data(), 1, c);
+  }
   // Residual tower, last block first. dtrunk holds the gradient by the
   // current block's output.
   Buffer<T>&d2 = d2_, &d1 = d1_;
@@ -440,7 +502,21 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
   stem_.forward.backward_weights(x0_.data(), dtrunk.data(), n, tensors_[stem_.weight].grad.data());
 }
 
+template <class T>
+std::unique_ptr<PolicyValueNet<T>> with_aux_heads(const PolicyValueNet<T>& net, Rng& rng) {
+  NetConfig config = net.config();
+  config.aux_heads = 1;
+  auto out = std::make_unique<PolicyValueNet<T>>(config);
+  out->init(rng);
+  for (const Tensor<T>& t : net.tensors()) out->tensor(t.name).value = t.value;
+  out->weights_changed();
+  return out;
+}
+
 template class PolicyValueNet<float>;
 template class PolicyValueNet<double>;
+template std::unique_ptr<PolicyValueNet<float>> with_aux_heads(const PolicyValueNet<float>&, Rng&);
+template std::unique_ptr<PolicyValueNet<double>> with_aux_heads(const PolicyValueNet<double>&,
+                                                                Rng&);
 
 }  // namespace arbor::nn

@@ -8,10 +8,15 @@
 // and a value head (1x1 conv, BN, ReLU, FC, ReLU, FC, tanh). Convs carry no
 // bias: the BatchNorm after each one has it.
 //
+// With config.aux_heads, two auxiliary heads (KataGo's targets): ownership
+// (a 1x1 conv of the trunk to one channel, plus a bias, tanh a point) and
+// score (a linear output of the value head's hidden layer).
+//
 // Inputs are [n][planes][height][width]; the heads' fully connected layers
 // read their features position-major (index = position * channels + channel).
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,6 +31,17 @@ namespace arbor::nn {
 
 inline constexpr double kBatchNormEpsilon = 1e-5;
 inline constexpr double kBatchNormMomentum = 0.1;
+
+// The auxiliary heads' outputs (or the gradients by them): ownership
+// [n][area] in plane order, +1 where the mover owns the point at the game's
+// end; score [n], the final area margin from the mover's view (komi
+// counted) over the board's area. Empty spans: the heads are not run.
+template <class T>
+struct AuxSpans {
+  std::span<T> ownership;
+  std::span<T> score;
+  bool empty() const { return ownership.empty() && score.empty(); }
+};
 
 template <class T>
 class PolicyValueNet {
@@ -50,11 +66,14 @@ class PolicyValueNet {
   // logits [n][num_actions], values [n] (tanh, the mover's view). Training
   // mode normalises by the batch statistics, updates the running ones and
   // keeps what backward() needs; otherwise the running ones are used.
+  // `aux` (a net with aux heads only): both spans or neither.
   void forward(std::span<const T> inputs, int n, std::span<T> logits, std::span<T> values,
-               bool training);
+               bool training, AuxSpans<T> aux = {});
   // Accumulates into every trainable tensor's grad the gradient of a loss
-  // whose derivatives by the last training forward's outputs are given.
-  void backward(std::span<const T> dlogits, std::span<const T> dvalues);
+  // whose derivatives by the last training forward's outputs are given;
+  // `daux` only if that forward ran the aux heads.
+  void backward(std::span<const T> dlogits, std::span<const T> dvalues,
+                AuxSpans<const T> daux = {});
   void zero_grad();
 
   // Freezes (or thaws) every tensor of the policy or the value head. A
@@ -65,6 +84,10 @@ class PolicyValueNet {
   // layers' weights).
   void freeze_policy_head(bool frozen) { freeze_prefix("policy.", frozen); }
   void freeze_value_head(bool frozen) { freeze_prefix("value.", frozen); }
+  void freeze_aux_heads(bool frozen) {
+    freeze_prefix("ownership.", frozen);
+    freeze_prefix("score.", frozen);
+  }
   // True if a weight layer of the value head is all (near) zero: the head
   // answers (all but) a constant, and training revives it slowly if at all
   // (the 9x9 SL policy's, at 1e-14 and below, did not move in 18 generations).
@@ -113,14 +136,22 @@ class PolicyValueNet {
   int policy_conv_ = -1, policy_fc_w_ = -1, policy_fc_b_ = -1;
   int value_conv_ = -1, value_fc1_w_ = -1, value_fc1_b_ = -1, value_fc2_w_ = -1, value_fc2_b_ = -1;
   Norm policy_bn_, value_bn_;
+  int ownership_w_ = -1, ownership_b_ = -1, score_w_ = -1, score_b_ = -1;
 
   // The last forward's batch and activations.
   int n_ = 0;
   Buffer<T> x0_, c0_, a0_;
   Buffer<T> pc_, pr_, vc_, vr_, vh_, v_;
+  Buffer<T> own_;  // the ownership head's tanh outputs [n * area]
+  bool aux_ran_ = false;
   // Gradient buffers, kept so that a training step allocates nothing.
-  Buffer<T> dtrunk_, d1_, d2_, dpre_, dh_, dvr_, dpr_;
+  Buffer<T> dtrunk_, d1_, d2_, dpre_, dh_, dvr_, dpr_, down_;
 };
+
+// The same net with aux heads, drawn afresh from `rng`, beside every tensor
+// of `net` copied: a run adds the auxiliary targets to a trained net.
+template <class T>
+std::unique_ptr<PolicyValueNet<T>> with_aux_heads(const PolicyValueNet<T>& net, Rng& rng);
 
 extern template class PolicyValueNet<float>;
 extern template class PolicyValueNet<double>;

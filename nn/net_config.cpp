@@ -43,12 +43,14 @@ void validate(const NetConfig& c) {
   check_range("policy_channels", c.policy_channels, 1, 64);
   check_range("value_channels", c.value_channels, 1, 64);
   check_range("value_hidden", c.value_hidden, 1, 4096);
+  check_range("aux_heads", c.aux_heads, 0, 1);
 }
 
 std::string describe(const NetConfig& c) {
   std::ostringstream os;
   os << c.blocks << "x" << c.channels << " on " << c.input_planes << "x" << c.height << "x"
      << c.width << " -> " << c.num_actions << " actions";
+  if (c.aux_heads) os << " + ownership and score";
   return os.str();
 }
 

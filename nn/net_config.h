@@ -25,6 +25,10 @@ struct NetConfig {
   int policy_channels = 2;
   int value_channels = 1;
   int value_hidden = 64;
+  // 1: the auxiliary heads beside policy and value, trained on the final
+  // position of games that end on the board: ownership (a tanh a point) and
+  // score (the final margin). 0: none (every net before them).
+  int aux_heads = 0;
 
   int area() const { return height * width; }
   int input_size() const { return input_planes * area(); }

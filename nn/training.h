@@ -21,6 +21,13 @@ struct TrainingBatch {
   // weight 0, a value net with policy weight 0.
   float policy_weight = 1.0f;
   float value_weight = 1.0f;
+  // The aux heads' targets (allocated for a net with them; see AuxSpans):
+  // a sample of aux_mask 0 has none (its game was resigned).
+  Buffer<float> ownership;        // [size][area]
+  Buffer<float> score;            // [size]
+  Buffer<float> aux_mask;         // [size], 1 or 0
+  float ownership_weight = 0.0f;  // 0 (both): the aux heads are frozen
+  float score_weight = 0.0f;
 
   void resize(const NetConfig& config, int n, bool with_legal);
 };
@@ -32,7 +39,8 @@ struct StepReport {
 };
 
 // Forward in training mode, loss, backward, L2 as weight decay, update. A
-// head whose loss weight is 0 is frozen: the step leaves it exactly as it was.
+// head whose loss weight is 0 is frozen: the step leaves it exactly as it was
+// (the aux heads when both their weights are 0).
 StepReport train_step(PolicyValueNet<float>& net, Optimizer& optimizer, const TrainingBatch& batch,
                       double l2);
 

@@ -379,7 +379,8 @@ class PostgresStore final : public Store {
     s.id = r.integer(row, 0);
     s.policy = decode_policy(r.bytes(row, 2));
     s.z = static_cast<float>(r.real(row, 3));
-    s.moves = rows::moves_before(r.text(row, 4), r.integer(row, 1), s.id, db_.location());
+    rows::split_at_sample(r.text(row, 4), r.integer(row, 1), s.id, db_.location(), s.moves,
+                          s.later_moves);
     return s;
   }
 

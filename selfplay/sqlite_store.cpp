@@ -405,7 +405,7 @@ class SqliteStore final : public Store {
     s.id = st.integer(0);
     s.policy = decode_policy(st.blob(2));
     s.z = static_cast<float>(st.real(3));
-    s.moves = rows::moves_before(st.text(4), st.integer(1), s.id, db_.path());
+    rows::split_at_sample(st.text(4), st.integer(1), s.id, db_.path(), s.moves, s.later_moves);
     return s;
   }
 

@@ -42,13 +42,13 @@ std::vector<int> split_moves(const std::string& s, const std::string& where) {
   return out;
 }
 
-std::vector<int> moves_before(const std::string& moves, std::int64_t ply, std::int64_t sample,
-                              const std::string& where) {
-  std::vector<int> out = split_moves(moves, where);
-  if (ply < 0 || static_cast<std::size_t>(ply) > out.size())
+void split_at_sample(const std::string& moves, std::int64_t ply, std::int64_t sample,
+                     const std::string& where, std::vector<int>& before, std::vector<int>& after) {
+  before = split_moves(moves, where);
+  if (ply < 0 || static_cast<std::size_t>(ply) > before.size())
     throw StoreError(where + ": sample " + std::to_string(sample) + " lies beyond its game");
-  out.resize(static_cast<std::size_t>(ply));
-  return out;
+  after.assign(before.begin() + static_cast<std::ptrdiff_t>(ply), before.end());
+  before.resize(static_cast<std::size_t>(ply));
 }
 
 std::vector<std::int64_t> window_picks(std::int64_t low, std::int64_t top, int n, Rng& rng) {

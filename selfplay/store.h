@@ -73,6 +73,9 @@ struct ResignTrace {
 struct StoredSample {
   std::int64_t id = 0;
   std::vector<int> moves;
+  // The rest of the game after the sample's position, to its last move: the
+  // final position gives the targets of a net's aux heads.
+  std::vector<int> later_moves;
   std::vector<std::pair<int, float>> policy;
   float z = 0;
 };

@@ -16,9 +16,10 @@ std::string now_utc();  // ISO 8601, seconds, UTC
 std::string join_moves(const std::vector<int>& moves);
 // Throws StoreError naming `where` on a damaged list.
 std::vector<int> split_moves(const std::string& s, const std::string& where);
-// The game's moves up to `ply`: the position a sample was taken in.
-std::vector<int> moves_before(const std::string& moves, std::int64_t ply, std::int64_t sample,
-                              const std::string& where);
+// A game's moves split at a sample's `ply`: those before it (the position
+// the sample was taken in) and those after it.
+void split_at_sample(const std::string& moves, std::int64_t ply, std::int64_t sample,
+                     const std::string& where, std::vector<int>& before, std::vector<int>& after);
 
 // The ids sample_window() reads, drawn uniformly from [low, top]: one
 // sequence for both backends, so a seed draws the same samples from either.

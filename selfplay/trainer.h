@@ -3,6 +3,8 @@
 // a random board symmetry where the game has them, and SGD steps on the net.
 #pragma once
 
+#include <concepts>
+#include <span>
 #include <vector>
 
 #include "games/symmetry.h"
@@ -20,6 +22,10 @@ struct TrainConfig {
   int log_every = 10;
   float value_weight = 1.0f;   // 0: the policy alone (a supervised policy net)
   float policy_weight = 1.0f;  // 0: the value alone (AlphaGo's value net)
+  // The aux heads' loss weights, for a net with them (KataGo weighs its
+  // ownership term 1.5 and its score term well below the value's).
+  float ownership_weight = 1.5f;
+  float score_weight = 0.5f;
 };
 
 // The position of a stored sample: `start` with the sample's moves played.
@@ -34,6 +40,35 @@ S replay(const S& start, const std::vector<int>& moves) {
     s.apply(static_cast<Action>(m));
   }
   return s;
+}
+
+// A game that can score its final position for a net's aux heads (Go).
+template <class S>
+concept HasFinalOwnership = requires(const S& s, std::span<float> owner, float& margin) {
+  { s.final_ownership(0, owner, margin) } -> std::same_as<bool>;
+};
+
+// Row `i` of the aux heads' targets: from the final position of the
+// sample's game if it ended on the board, else none (mask 0: a resigned
+// game, or a game that cannot score ownership).
+template <Game S>
+void fill_aux_targets(const S& position, const StoredSample& sample, int sym, std::size_t i,
+                      nn::TrainingBatch& batch, const nn::NetConfig& net) {
+  batch.aux_mask[i] = 0.0f;
+  if constexpr (HasFinalOwnership<S>) {
+    const S last = replay(position, sample.later_moves);
+    const auto area = static_cast<std::size_t>(net.area());
+    thread_local std::vector<float> owner, moved;
+    owner.assign(area, 0.0f);
+    moved.assign(area, 0.0f);
+    float margin = 0;
+    if (!last.final_ownership(position.to_move(), owner, margin)) return;
+    if (sym != 0) transform_planes(PlaneShape{1, net.height, net.width}, sym, owner, moved);
+    const std::vector<float>& o = sym != 0 ? moved : owner;
+    std::copy(o.begin(), o.end(), batch.ownership.begin() + static_cast<std::ptrdiff_t>(i * area));
+    batch.score[i] = margin;
+    batch.aux_mask[i] = 1.0f;
+  }
 }
 
 template <Game S>
@@ -67,6 +102,7 @@ void fill_batch(const S& start, const std::vector<StoredSample>& samples, bool a
       batch.policy[target] = p / mass;
     }
     batch.value[i] = samples[i].z;
+    if (net.aux_heads) fill_aux_targets(s, samples[i], sym, i, batch, net);
   }
 }
 
@@ -91,6 +127,8 @@ TrainReport train_on(const S& start, Draw&& draw, nn::PolicyValueNet<float>& net
     fill_batch(start, samples, config.augment, rng, batch, net.config());
     batch.value_weight = config.value_weight;
     batch.policy_weight = config.policy_weight;
+    batch.ownership_weight = config.ownership_weight;
+    batch.score_weight = config.score_weight;
     const nn::StepReport r = nn::train_step(net, optimizer, batch, config.l2);
     report.last = r.loss;
     sum.policy += r.loss.policy;

@@ -165,6 +165,21 @@ Returns State::returns() const {
   return kDraw;
 }
 
+bool State::final_ownership(int player, std::span<float> owner, float& margin) const {
+  if (!is_terminal() || resigned_ != kEmpty) return false;
+  const int n = size();
+  ARBOR_CHECK_EQ(owner.size(), static_cast<std::size_t>(n) * n);
+  std::array<std::int8_t, kMaxPoints> colour;
+  const float black_lead = static_cast<float>(board_.area_score(&colour)) - rules_.komi;
+  const Color mine = player == 0 ? kBlack : kWhite;
+  for (int i = 0; i < n * n; ++i) {
+    const std::int8_t c = colour[static_cast<std::size_t>(board_.point(i / n, i % n))];
+    owner[static_cast<std::size_t>(i)] = c == kEmpty ? 0.0f : c == mine ? 1.0f : -1.0f;
+  }
+  margin = (player == 0 ? black_lead : -black_lead) / static_cast<float>(n * n);
+  return true;
+}
+
 Returns State::playout(Rng& rng) const {
   if (is_terminal()) return returns();
   Board b = board_;

@@ -15,6 +15,7 @@
 
 #include <bitset>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "games/game.h"
@@ -138,6 +139,12 @@ class State : public PerfectInformation<State> {
 
   // Black's area minus White's, minus komi.
   float score() const { return static_cast<float>(board_.area_score()) - rules_.komi; }
+  // The targets of a net's auxiliary heads, for a game over on the board
+  // (two passes or the move cap; not a resignation): every point's final
+  // owner by area, in plane order, +1 `player`'s, -1 the other's, 0
+  // neither; and the margin, `player`'s area minus the other's with komi
+  // counted, over the board's area. False, and nothing written, otherwise.
+  bool final_ownership(int player, std::span<float> owner, float& margin) const;
 
   bool operator==(const State& other) const;
 

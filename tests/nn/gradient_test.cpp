@@ -112,6 +112,130 @@ TEST(NetGradient, EveryTensorMatchesFiniteDifferences) {
   EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
 }
 
+// The aux heads' targets and weights: ownership of -1, 0 or +1 a point,
+// a margin, and a mask that leaves one sample without targets.
+struct AuxTargets {
+  std::vector<float> ownership, score, mask;
+  double ownership_weight = 1.5, score_weight = 0.5;
+};
+
+AuxTargets random_aux_targets(const NetConfig& c, int n, Rng& rng) {
+  AuxTargets t;
+  for (int i = 0; i < n * c.area(); ++i)
+    t.ownership.push_back(static_cast<float>(static_cast<int>(rng.uniform(3)) - 1));
+  for (int s = 0; s < n; ++s) {
+    t.score.push_back(static_cast<float>(rng.uniform_double() * 2 - 1));
+    t.mask.push_back(s == 1 ? 0.0f : 1.0f);
+  }
+  return t;
+}
+
+// The whole loss of a net with aux heads, and its gradients by every output.
+double aux_loss_of(PolicyValueNet<double>& net, const Targets& t, const AuxTargets& a, int n,
+                   std::vector<double>* grads) {
+  const NetConfig& c = net.config();
+  std::vector<double> logits(static_cast<std::size_t>(n) * c.num_actions), values(n);
+  std::vector<double> own(static_cast<std::size_t>(n) * c.area()), score(n);
+  std::vector<double> dl(logits.size()), dv(values.size()), dow(own.size()), ds(score.size());
+  net.forward(t.inputs, n, logits, values, true, {own, score});
+  LossTerms loss =
+      policy_value_loss<double>(logits, values, t.pi, t.z, t.legal, n, c.num_actions, dl, dv);
+  aux_loss<double>(own, score, a.ownership, a.score, a.mask, n, c.area(), dow, ds, loss);
+  if (grads) {
+    for (double& d : dow) d *= a.ownership_weight;
+    for (double& d : ds) d *= a.score_weight;
+    grads[0] = dl;
+    grads[1] = dv;
+    grads[2] = dow;
+    grads[3] = ds;
+  }
+  return loss.policy + loss.value + a.ownership_weight * loss.ownership +
+         a.score_weight * loss.score + net.l2_penalty(kL2);
+}
+
+TEST(NetGradient, AuxHeadsMatchFiniteDifferences) {
+  NetConfig c = tiny_config();
+  c.aux_heads = 1;
+  Rng rng(11);
+  PolicyValueNet<double> net(c);
+  net.init(rng);
+  for (auto& t : net.tensors())
+    if (t.name.ends_with(".gamma") || t.name.ends_with(".beta"))
+      for (double& v : t.value) v = 0.5 + rng.uniform_double();
+  net.weights_changed();
+  const int n = 3;
+  const Targets targets = random_targets(c, n, rng);
+  const AuxTargets aux = random_aux_targets(c, n, rng);
+  std::vector<double> g[4];
+  aux_loss_of(net, targets, aux, n, g);
+  net.zero_grad();
+  net.backward(g[0], g[1], {g[2], g[3]});
+  net.add_l2_gradient(kL2);
+  int checked = 0, aux_tensors = 0;
+  for (auto& t : net.tensors()) {
+    if (!t.trainable()) continue;
+    aux_tensors += t.name.starts_with("ownership.") || t.name.starts_with("score.");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double saved = t.value[i];
+      const double eps = 1e-6;
+      t.value[i] = saved + eps;
+      net.weights_changed();
+      const double up = aux_loss_of(net, targets, aux, n, nullptr);
+      t.value[i] = saved - eps;
+      net.weights_changed();
+      const double down = aux_loss_of(net, targets, aux, n, nullptr);
+      t.value[i] = saved;
+      const double numeric = (up - down) / (2 * eps);
+      ASSERT_NEAR(t.grad[i], numeric, 1e-6 + 1e-5 * std::abs(numeric)) << t.name << "[" << i << "]";
+      ++checked;
+    }
+  }
+  net.weights_changed();
+  EXPECT_EQ(aux_tensors, 4);
+  EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
+}
+
+TEST(NetGradient, AuxLossIsTheMaskedMeanSquaredError) {
+  // Two samples of two points; the second has no targets (a resigned game).
+  const std::vector<double> own{0.5, -0.5, 0.9, 0.9}, score{0.25, -1.0};
+  const std::vector<float> t_own{1.0f, 0.0f, -1.0f, -1.0f}, t_score{-0.25f, 1.0f}, mask{1, 0};
+  std::vector<double> dow(4), ds(2);
+  LossTerms loss;
+  aux_loss<double>(own, score, t_own, t_score, mask, 2, 2, dow, ds, loss);
+  // Sample 0: points (0.5 - 1)^2 = 0.25 and (-0.5 - 0)^2 = 0.25, mean 0.25;
+  // score (0.25 + 0.25)^2 = 0.25. Batch means over both samples: halves.
+  EXPECT_NEAR(loss.ownership, 0.125, 1e-12);
+  EXPECT_NEAR(loss.score, 0.125, 1e-12);
+  // d/do of (1/2) (1/2) sum (o - t)^2 = (o - t) / 2; d/ds of (1/2) (s - t)^2 = s - t.
+  EXPECT_NEAR(dow[0], -0.25, 1e-12);
+  EXPECT_NEAR(dow[1], -0.25, 1e-12);
+  EXPECT_EQ(dow[2], 0.0);
+  EXPECT_EQ(dow[3], 0.0);
+  EXPECT_NEAR(ds[0], 0.5, 1e-12);
+  EXPECT_EQ(ds[1], 0.0);
+}
+
+TEST(NetGradient, AddingAuxHeadsKeepsPolicyAndValue) {
+  NetConfig c = tiny_config();
+  Rng rng(5);
+  PolicyValueNet<double> net(c);
+  net.init(rng);
+  const auto grafted = with_aux_heads(net, rng);
+  EXPECT_EQ(grafted->config().aux_heads, 1);
+  EXPECT_EQ(grafted->tensors().size(), net.tensors().size() + 4);
+  const int n = 2;
+  const Targets t = random_targets(c, n, rng);
+  std::vector<double> l1(static_cast<std::size_t>(n) * c.num_actions), v1(n), l2(l1.size()), v2(n),
+      own(static_cast<std::size_t>(n) * c.area()), score(n);
+  net.forward(t.inputs, n, l1, v1, false);
+  grafted->forward(t.inputs, n, l2, v2, false, {own, score});
+  EXPECT_EQ(l1, l2);
+  EXPECT_EQ(v1, v2);
+  for (double o : own) EXPECT_LT(std::abs(o), 1.0);
+  // The new heads are drawn, not zero: they answer the position.
+  EXPECT_NE(own[0], own[c.area()]);
+}
+
 TEST(NetGradient, LossGradientByLogitsIsSoftmaxMinusTarget) {
   // One position, three actions, the middle one illegal: p = softmax over {0, 2}.
   const std::vector<double> logits{1.0, 5.0, 2.0}, values{0.5};

@@ -89,6 +89,55 @@ TEST(WeightFile, RoundTripKeepsEveryBitAndTheOutputs) {
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 }
 
+std::uint32_t u32_at(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
+  return v;
+}
+
+TEST(WeightFile, AuxHeadsRoundTripAndNetsWithoutThemKeepTheOldLayout) {
+  NetConfig c = small_config();
+  Rng rng(8);
+  PolicyValueNet<float> plain(c);
+  plain.init(rng);
+  // The architecture's field count follows the 20-byte fixed header.
+  const std::string old_layout = serialize_net(plain, "test 5x5");
+  EXPECT_EQ(u32_at(old_layout, 20), 9u);
+  EXPECT_EQ(parse_net(old_layout, "old.arbnn").net->config().aux_heads, 0);
+
+  const auto net = with_aux_heads(plain, rng);
+  const std::string bytes = serialize_net(*net, "test 5x5");
+  EXPECT_EQ(u32_at(bytes, 20), 10u);
+  const LoadedNet loaded = parse_net(bytes, "aux.arbnn");
+  EXPECT_EQ(loaded.net->config().aux_heads, 1);
+  ASSERT_EQ(loaded.net->tensors().size(), net->tensors().size());
+  for (std::size_t i = 0; i < net->tensors().size(); ++i) {
+    EXPECT_EQ(net->tensors()[i].name, loaded.net->tensors()[i].name);
+    EXPECT_EQ(net->tensors()[i].value, loaded.net->tensors()[i].value);
+  }
+  const TrainingBatch batch = random_batch(c, 3, rng);
+  std::vector<float> l(3 * 26), v(3), o1(75), s1(3), o2(75), s2(3);
+  net->forward(batch.inputs, 3, l, v, false, {o1, s1});
+  loaded.net->forward(batch.inputs, 3, l, v, false, {o2, s2});
+  EXPECT_EQ(o1, o2);
+  EXPECT_EQ(s1, s2);
+  // Play reads the policy and value of either file alike.
+  InferenceNet a(plain, 3), b(*loaded.net, 3);
+  std::vector<float> la(3 * 26), lb(3 * 26), va(3), vb(3);
+  a.evaluate(batch.inputs.data(), 3, la.data(), va.data());
+  b.evaluate(batch.inputs.data(), 3, lb.data(), vb.data());
+  EXPECT_EQ(la, lb);
+  EXPECT_EQ(va, vb);
+
+  // An aux_heads field this build does not know is refused by name.
+  std::string bad = bytes;
+  const std::size_t field = 24 + 9 * 4;
+  bad[field] = 2;
+  EXPECT_NE(expect_error(reseal(bad)).find("aux_heads 2 is out of range"), std::string::npos)
+      << expect_error(reseal(bad));
+}
+
 TEST(WeightFile, OptimizerStateResumesTrainingExactly) {
   const NetConfig c = small_config();
   for (const OptimizerKind kind : {OptimizerKind::kSgd, OptimizerKind::kAdam}) {

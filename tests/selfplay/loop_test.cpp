@@ -262,6 +262,46 @@ TEST(Loop, InitModelIsGenerationZeroOfANewRun) {
   EXPECT_EQ(open_store(db, false)->game_count(), 4);
 }
 
+// The auxiliary targets: a run started with --aux-heads trains ownership
+// and score heads on its finished games; a warm start from a net without
+// them keeps that net's every tensor and gets the heads grafted on.
+TEST(Loop, AuxHeadsAreTrainedAndGraftedOntoAnInitModel) {
+  testing::TempDir dir;
+  const auto loop = [&](const std::string& db, std::vector<std::string> extra) {
+    std::vector<std::string> argv{
+        ARBOR_BINARY,     "loop", "--db",         db,  "--game",         "go", "--size",    "5",
+        "--iterations",   "1",    "--games",      "4", "--visits",       "8",  "--steps",   "4",
+        "--batch",        "16",   "--gate-games", "0", "--report-games", "0",  "--threads", "1",
+        "--resign-value", "-1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::run_process(argv);
+  };
+  const std::string plain = dir.file("plain.sqlite");
+  auto r = loop(plain, {});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("ownership"), std::string::npos) << r.out;
+  const std::string init = open_store(plain, false)->models().back().path;
+  const nn::LoadedNet source = nn::load_net(init);
+  ASSERT_EQ(source.net->config().aux_heads, 0);
+
+  const std::string aux = dir.file("aux.sqlite");
+  r = loop(aux, {"--init-model", init, "--aux-heads"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Unresigned 5x5 games all end on the board: every sample has targets.
+  EXPECT_NE(r.out.find(" ownership "), std::string::npos) << r.out;
+  const auto models = open_store(aux, false)->models();
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_NE(models[0].metrics.find("aux_heads=added"), std::string::npos) << models[0].metrics;
+  const nn::LoadedNet gen0 = nn::load_net(models[0].path), gen1 = nn::load_net(models[1].path);
+  ASSERT_EQ(gen0.net->config().aux_heads, 1);
+  ASSERT_EQ(gen1.net->config().aux_heads, 1);
+  for (const auto& t : source.net->tensors())
+    EXPECT_EQ(gen0.net->tensor(t.name).value, t.value) << t.name;
+  EXPECT_NE(gen1.net->tensor("ownership.conv.weight").value,
+            gen0.net->tensor("ownership.conv.weight").value);
+  EXPECT_NE(gen1.net->tensor("score.fc.weight").value, gen0.net->tensor("score.fc.weight").value);
+}
+
 // A warm start from a net whose value head has collapsed (as the shipped 9x9
 // SL policy's had, its weights driven to zero while only the policy
 // trained): generation 0 keeps the trunk and the policy and gets a value head

@@ -4,10 +4,12 @@
 // is uniform over the window, a newer schema is refused, and bad files or
 // locations give clear errors without touching stored data.
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -118,8 +120,15 @@ TEST_P(StoreTest, WritesAndReadsBack) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
     expected += static_cast<std::int64_t>(synthetic_game(seed, "").samples.size());
   EXPECT_EQ(store->sample_count(), expected);
+  std::vector<std::vector<int>> games;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) games.push_back(synthetic_game(seed, "").moves);
   Rng rng(1);
   for (const StoredSample& s : store->sample_window(1 << 20, 200, rng)) {
+    // The moves before the sample and after it make up its whole game.
+    std::vector<int> whole = s.moves;
+    whole.insert(whole.end(), s.later_moves.begin(), s.later_moves.end());
+    EXPECT_NE(std::find(games.begin(), games.end(), whole), games.end());
+    ASSERT_FALSE(s.later_moves.empty());
     ASSERT_EQ(s.policy.size(), 2u);
     EXPECT_FLOAT_EQ(s.policy[0].second, 0.75f);
     EXPECT_EQ(s.policy[1].first, 81);

@@ -5,7 +5,10 @@
 #include <cmath>
 
 #include "engine/rollout.h"
+#include "games/go/state.h"
+#include "games/symmetry.h"
 #include "games/tictactoe.h"
+#include "tests/support/process.h"
 
 namespace arbor {
 namespace {
@@ -54,6 +57,91 @@ TEST(RolloutValueMse, MatchesTheExactValueOfRandomPlay) {
   const std::vector<selfplay::StoredSample> reversed = {samples[1], samples[0]};
   EXPECT_DOUBLE_EQ(selfplay::rollout_value_mse(start, reversed, RandomRollout{}, k, 7), mse);
   EXPECT_EQ(selfplay::rollout_value_mse(start, {}, RandomRollout{}, k, 7), 0.0);
+}
+
+// A 5x5 game as a store keeps it: samples after each ply but the last.
+selfplay::GameRecord go_game(const std::vector<int>& moves, float result) {
+  selfplay::GameRecord g;
+  g.moves = moves;
+  g.result = result;
+  for (int ply = 0; ply + 1 < static_cast<int>(moves.size()); ++ply) {
+    selfplay::SampleRecord r;
+    r.ply = ply;
+    r.policy = {{moves[static_cast<std::size_t>(ply)], 1.0f}};
+    r.to_move = ply % 2;
+    r.z = (ply % 2 == 0 ? result : -result);
+    g.samples.push_back(r);
+  }
+  return g;
+}
+
+TEST(AuxTargets, AreTheFinalCountOfGamesThatEndOnTheBoardInEachMoversView) {
+  // Finished: Black A5, White E1, two passes. Both stones live and every
+  // empty point reaches both: A5 Black's, E1 White's, the rest nobody's;
+  // margin 1 - 1 - komi 7. Resigned: the same two moves, then White gave up.
+  const go::State start(5);
+  const int pass = 25;
+  testing::TempDir dir;
+  auto store = selfplay::open_store(dir.file("run.sqlite"));
+  store->add_game(go_game({0, 24, pass, pass}, -1.0f));
+  store->add_game(go_game({0, 24, 12}, 1.0f));
+  std::vector<selfplay::StoredSample> finished, resigned;
+  Rng rng(3);
+  for (const selfplay::StoredSample& s : store->sample_window(1000, 400, rng))
+    (s.moves.size() + s.later_moves.size() == 4 ? finished : resigned).push_back(s);
+  ASSERT_GT(finished.size(), 50u);
+  ASSERT_GT(resigned.size(), 50u);
+
+  nn::NetConfig net;
+  const PlaneShape shape = start.plane_shape();
+  net.input_planes = shape.planes;
+  net.height = net.width = 5;
+  net.num_actions = start.num_actions();
+  net.aux_heads = 1;
+  nn::TrainingBatch plain, augmented;
+  selfplay::fill_batch(start, finished, false, rng, plain, net);
+  selfplay::fill_batch(start, finished, true, rng, augmented, net);
+  int moved = 0;
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    const int mover = static_cast<int>(finished[i].moves.size() % 2);
+    std::vector<float> expected(25, 0.0f);
+    expected[0] = mover == 0 ? 1.0f : -1.0f;
+    expected[24] = -expected[0];
+    const std::vector<float> got(
+        plain.ownership.begin() + static_cast<std::ptrdiff_t>(i * 25),
+        plain.ownership.begin() + static_cast<std::ptrdiff_t>(i * 25 + 25));
+    EXPECT_EQ(got, expected) << "sample at ply " << finished[i].moves.size();
+    EXPECT_FLOAT_EQ(plain.score[i], (mover == 0 ? -7.0f : 7.0f) / 25.0f);
+    EXPECT_EQ(plain.aux_mask[i], 1.0f);
+    // Augmented: the ownership moves with the symmetry the planes moved by.
+    const auto in = static_cast<std::size_t>(shape.size());
+    const std::vector<float> planes(
+        plain.inputs.begin() + static_cast<std::ptrdiff_t>(i * in),
+        plain.inputs.begin() + static_cast<std::ptrdiff_t>(i * in + in));
+    const std::vector<float> target(
+        augmented.inputs.begin() + static_cast<std::ptrdiff_t>(i * in),
+        augmented.inputs.begin() + static_cast<std::ptrdiff_t>(i * in + in));
+    // A symmetry that moves the planes so moves the ownership so too (on
+    // the empty board every symmetry moves the planes alike; after A5 two
+    // do, and they move the ownership alike).
+    const std::vector<float> got_moved(
+        augmented.ownership.begin() + static_cast<std::ptrdiff_t>(i * 25),
+        augmented.ownership.begin() + static_cast<std::ptrdiff_t>(i * 25 + 25));
+    std::vector<float> out(in), own(25);
+    bool consistent = false;
+    for (int sym = 0; sym < kDihedralCount && !consistent; ++sym) {
+      transform_planes(shape, sym, planes, out);
+      if (out != target) continue;
+      transform_planes(PlaneShape{1, 5, 5}, sym, expected, own);
+      consistent = got_moved == own;
+    }
+    EXPECT_TRUE(consistent) << "sample at ply " << finished[i].moves.size();
+    moved += got_moved != expected;
+  }
+  EXPECT_GT(moved, 0);
+  nn::TrainingBatch none;
+  selfplay::fill_batch(start, resigned, true, rng, none, net);
+  for (float m : none.aux_mask) EXPECT_EQ(m, 0.0f);
 }
 
 }  // namespace

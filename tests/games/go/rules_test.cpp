@@ -199,6 +199,72 @@ TEST(GoRules, MoveCapEndsAndScoresTheGame) {
   EXPECT_EQ(go::State(9).max_plies(), 3 * 81);
 }
 
+std::vector<float> final_owners(const go::State& s, int player, float& margin) {
+  std::vector<float> owner(static_cast<std::size_t>(s.size() * s.size()), 9.0f);
+  EXPECT_TRUE(s.final_ownership(player, owner, margin));
+  return owner;
+}
+
+TEST(GoRules, FinalOwnershipIsTheAreaCountFromEitherSide) {
+  // The seki board above, passed out: its count by hand, point by point.
+  auto s = go_position({
+      ".OX.X",
+      "XOXX.",
+      ".OXXX",
+      "OOXXX",
+      "OXX..",
+  });
+  std::vector<float> owner(25);
+  float margin = 0;
+  EXPECT_FALSE(s.final_ownership(0, owner, margin));  // not over yet
+  s.apply(s.pass_action());
+  s.apply(s.pass_action());
+  const std::vector<float> black = {
+      0,  -1, 1, 1, 1,  //
+      1,  -1, 1, 1, 1,  //
+      0,  -1, 1, 1, 1,  //
+      -1, -1, 1, 1, 1,  //
+      -1, 1,  1, 1, 1,
+  };
+  EXPECT_EQ(final_owners(s, 0, margin), black);
+  EXPECT_FLOAT_EQ(margin, (17.0f - 6.0f - 7.0f) / 25.0f);
+  std::vector<float> white = black;
+  for (float& v : white) v = -v;
+  EXPECT_EQ(final_owners(s, 1, margin), white);
+  EXPECT_FLOAT_EQ(margin, -(17.0f - 6.0f - 7.0f) / 25.0f);
+}
+
+TEST(GoRules, FinalOwnershipCountsTheBoardAfterCaptures) {
+  // Black takes the white stone on B4; White's wall on the E file lives.
+  // B4, now empty, and A5 reach Black alone: Black's. Every other empty
+  // point reaches both colours: nobody's.
+  auto s = go_position({
+      ".X..O",
+      "XOX.O",
+      "....O",
+      "....O",
+      "....O",
+  });
+  s.play(kBlack, vertex(s, "B3"));
+  ASSERT_EQ(stone_at(s, "B4"), kEmpty);
+  s.apply(s.pass_action());
+  s.apply(s.pass_action());
+  std::vector<float> black(25, 0.0f);
+  for (const int i : {0, 1, 5, 6, 7, 11})
+    black[static_cast<std::size_t>(i)] = 1;  // A5 B5 A4 B4 C4 B3
+  for (int r = 0; r < 5; ++r) black[static_cast<std::size_t>(r * 5 + 4)] = -1;
+  float margin = 0;
+  EXPECT_EQ(final_owners(s, 0, margin), black);
+  EXPECT_FLOAT_EQ(margin, (6.0f - 5.0f - 7.0f) / 25.0f);
+  final_owners(s, 1, margin);
+  EXPECT_FLOAT_EQ(margin, (5.0f - 6.0f + 7.0f) / 25.0f);
+  // A resigned game has no final position to count.
+  go::State r(5);
+  r.resign(kWhite);
+  std::vector<float> owner(25);
+  EXPECT_FALSE(r.final_ownership(0, owner, margin));
+}
+
 TEST(GoRules, DefaultKomi) {
   EXPECT_EQ(go::default_rules(9).komi, 7.0f);
   EXPECT_EQ(go::default_rules(13).komi, 7.5f);

@@ -1,6 +1,8 @@
 // Who owns each point, estimated from random playouts: the share of K
 // playouts from the position in which the point ends Black's, and White's,
-// by area. GTP's final_status_list and final_score on unfinished games rest
+// by area. The playouts never play a self-atari of three or more stones, so
+// that a seki outlives them (its stones alive, its shared liberties
+// nobody's). GTP's final_status_list and final_score on unfinished games rest
 // on it.
 #pragma once
 

@@ -179,6 +179,25 @@ TEST(Gtp, DeadStonesAreFoundByOwnership) {
   EXPECT_NE(alive.find("C4"), std::string::npos) << alive;
 }
 
+TEST(Gtp, ASekiIsCountedAliveWithItsSharedLibertyForNobody) {
+  // 5 . X X X O    Black's chain (ten stones) has its eye A5 and D3; White's
+  // 4 X X O O O    (twelve) has its eye D1 and D3. Whoever fills D3 is taken:
+  // 3 X X X . O    a seki. Random playouts would let the side to move fill
+  // 2 X X O O O    it and lose the chain. Counted by hand: Black 10 + A5,
+  // 1 O O O . O    White 12 + D1, D3 nobody's: W+2, and komi 7: W+9.
+  auto e = make_engine();
+  EXPECT_EQ(e.handle_line("boardsize 5"), "=\n\n");
+  for (const char* m :
+       {"b b5", "b c5", "b d5", "b a4", "b b4", "b a3", "b b3", "b c3", "b a2", "b b2", "w e5",
+        "w c4", "w d4", "w e4", "w e3", "w c2", "w d2", "w e2", "w a1", "w b1", "w c1", "w e1"})
+    ASSERT_EQ(e.handle_line(std::string("play ") + m), "=\n\n") << m;
+  EXPECT_EQ(e.handle_line("final_score"), "= W+9\n\n");
+  EXPECT_EQ(e.handle_line("final_status_list dead"), "=\n\n");
+  const std::string seki = e.handle_line("final_status_list seki");
+  for (const char* stone : {"B5", "A2", "C3", "E5", "A1", "E1"})
+    EXPECT_NE(seki.find(stone), std::string::npos) << stone << " in " << seki;
+}
+
 TEST(Gtp, VisitsAnalyzeCommandLabelsTheCandidates) {
   auto e = make_engine();
   EXPECT_NE(e.handle_line("gogui-analyze_commands").find("gfx/Visits/arbor-visits"),

@@ -209,6 +209,33 @@ TEST(GoOwnership, AGroupWithThreeEyesOwnsItsAreaInEveryPlayout) {
   EXPECT_GT(black_total, 12.5f);
 }
 
+TEST(GoOwnership, ASekiOutlivesThePlayouts) {
+  // Each chain has one eye (A5 Black's, D1 White's) and D3, their shared
+  // liberty: filling it is a self-atari of the whole chain, which the
+  // ownership playouts never play, so both live in every playout.
+  const auto s = go_position({".XXXO", "XXOOO", "XXX.O", "XXOOO", "OOO.O"}, kBlack);
+  Rng rng(5);
+  const auto own = go::estimate_ownership(s, 100, rng);
+  for (int i = 0; i < 25; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_EQ(own.black[k], i == 0 || s.board().at(s.point_of(i)) == kBlack ? 1.0f : 0.0f) << i;
+    EXPECT_EQ(own.white[k], i == 23 || s.board().at(s.point_of(i)) == kWhite ? 1.0f : 0.0f) << i;
+  }
+  EXPECT_EQ(own.balance(13), 0.0f);  // D3
+}
+
+TEST(GoOwnership, AThrowInStillKillsAGroupWithOneEye) {
+  // Black's group has one eye of two points (A1, B1) against White's wall
+  // of three eyes: White throws a lone stone in, which Black cannot take
+  // back without a self-atari of its whole chain, and captures next, in
+  // every playout. The board then ends White's, but for a rare playout in
+  // which Black, playing on in the space it left, makes two eyes there.
+  const auto s = go_position({".O.O.", "OOOOO", "XXXXO", "XXXXO", "..XXO"}, kWhite);
+  Rng rng(6);
+  const auto own = go::estimate_ownership(s, 100, rng);
+  for (int i = 0; i < 25; ++i) EXPECT_GE(own.white[static_cast<std::size_t>(i)], 0.95f) << i;
+}
+
 TEST(GoPlayout, EndsWithTwoPassesAndOnlyEyesLeft) {
   for (int size : {5, 9, 13, 19}) {
     Rng rng(static_cast<std::uint64_t>(size));

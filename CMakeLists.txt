@@ -16,6 +16,9 @@ option(ARBOR_TSAN "Build with ThreadSanitizer (for the multi-threaded tests)" OF
 option(ARBOR_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(ARBOR_TESTS "Build the GoogleTest suites" ON)
 option(ARBOR_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+# The libFuzzer targets of tests/fuzz, every module built with the fuzzer's
+# coverage and ASan + UBSan (clang only; tools/fuzz configures it).
+option(ARBOR_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 # GCC 12 reports -Wrestrict inside libstdc++ for ordinary std::string
@@ -25,6 +28,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(ARBOR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ARBOR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ARBOR_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(ARBOR_TSAN)
@@ -75,6 +86,9 @@ add_subdirectory(cli)
 if(ARBOR_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ARBOR_TESTS OR ARBOR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(ARBOR_BENCH)
   add_subdirectory(bench)

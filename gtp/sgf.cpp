@@ -312,6 +312,31 @@ GoRecord read_go(std::string_view text) {
     }
     node = node->children.empty() ? nullptr : &node->children.front();
   }
+  // The setup is the placement it leaves: a point set twice (AE after AB, a
+  // later node's AB over the root's) counts once, by its last value, a point
+  // left empty is no setup, and Black's stones come before White's, as
+  // write_go groups them, so that a record reads back the same.
+  std::vector<go::Move> placed;
+  std::vector<std::size_t> placed_offsets;
+  for (std::size_t i = 0; i < r.setup.size(); ++i) {
+    std::size_t j = 0;
+    while (j < placed.size() && placed[j].point != r.setup[i].point) ++j;
+    if (j == placed.size()) {
+      placed.push_back(r.setup[i]);
+      placed_offsets.push_back(setup_offsets[i]);
+    } else {
+      placed[j].color = r.setup[i].color;
+      placed_offsets[j] = setup_offsets[i];
+    }
+  }
+  r.setup.clear();
+  setup_offsets.clear();
+  for (const go::Color colour : {go::kBlack, go::kWhite})
+    for (std::size_t j = 0; j < placed.size(); ++j)
+      if (placed[j].color == colour) {
+        r.setup.push_back(placed[j]);
+        setup_offsets.push_back(placed_offsets[j]);
+      }
   // An illegal setup is reported here, where the offending value is known.
   go::State probe(r.size);
   for (std::size_t i = 0; i < r.setup.size(); ++i)

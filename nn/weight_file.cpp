@@ -245,6 +245,17 @@ LoadedNet parse_net(const std::string& bytes, const std::string& source) {
   }
   LoadedNet loaded;
   loaded.tag = r.str("tag", 1024);
+  // The weights of the convolutions and the heads' fully connected layers
+  // alone need this many bytes: a damaged field that declares a net larger
+  // than the file is refused here, before a net that size is allocated.
+  const double least =
+      4.0 * (9.0 * c.channels * (c.input_planes + 2.0 * c.blocks * c.channels) +
+             static_cast<double>(c.area()) * (1.0 * c.num_actions * c.policy_channels +
+                                              1.0 * c.value_hidden * c.value_channels));
+  if (least > static_cast<double>(body - r.pos()))
+    r.fail("the architecture " + describe(c) + " needs at least " +
+           std::to_string(static_cast<long long>(least)) + " bytes of weights, the file has " +
+           std::to_string(body - r.pos()) + " left");
   auto net = std::make_unique<PolicyValueNet<float>>(c);
   const std::uint32_t tensors = r.u32("tensor count");
   if (tensors != net->tensors().size())

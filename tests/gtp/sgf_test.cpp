@@ -75,6 +75,23 @@ TEST(Sgf, WrittenGamesReadBackToTheSameGame) {
   EXPECT_EQ(games, 40);
 }
 
+TEST(Sgf, SetupIsThePlacementItLeaves) {
+  // A point set twice counts by its last value; one left empty is no
+  // setup; Black's stones come first. Writing used to group the setup by
+  // colour and so reorder an AE before the AB it undid (found by the sgf
+  // fuzz target).
+  const sgf::GoRecord r = sgf::read_go("(;SZ[5]AW[cc]AB[aa][bb]AE[aa];AB[aa][dd]AE[bb])");
+  const auto point = [](int row, int col) { return go::Board(5).point(row, col); };
+  const std::vector<go::Move> expected = {
+      {point(0, 0), kBlack}, {point(3, 3), kBlack}, {point(2, 2), kWhite}};
+  EXPECT_EQ(r.setup, expected);
+  const sgf::GoRecord back = sgf::read_go(sgf::write_go(r));
+  EXPECT_EQ(back.setup, expected);
+  const go::State s = sgf::replay(back);
+  EXPECT_EQ(s.board().at(point(0, 0)), kBlack);
+  EXPECT_EQ(s.board().at(point(0, 1)), go::kEmpty);
+}
+
 TEST(Sgf, ReadsWhatOtherProgramsWrite) {
   // FF[3]-style lower-case letters in identifiers, a soft line break and
   // escapes in a comment, passes as [] and [tt], a rectangle of setup

@@ -191,9 +191,16 @@ TEST(WeightFile, DamageIsReportedByName) {
   EXPECT_NE(expect_error(longer).find("damaged"), std::string::npos);
   // A net of another architecture: the tensor list no longer matches.
   std::string channels = good;
-  channels[24 + 5 * 4] = 9;  // channels field: 8 -> 9
+  channels[24 + 5 * 4] = 7;  // channels field: 8 -> 7
   EXPECT_NE(expect_error(reseal(channels)).find("where the architecture expects"),
             std::string::npos);
+  // A damaged field that declares a net far larger than the file (64 blocks
+  // of 776 channels, gigabytes) is refused before anything is allocated.
+  std::string huge = good;
+  huge[24 + 4 * 4] = 64;     // blocks
+  huge[24 + 5 * 4 + 1] = 3;  // channels: 8 -> 776
+  EXPECT_NE(expect_error(reseal(huge)).find("bytes of weights, the file has"), std::string::npos)
+      << expect_error(reseal(huge));
   // A non-finite weight.
   std::string nan = good;
   const std::size_t last_float = good.size() - 4 - 4 - 4;  // before optimizer flag and CRC

@@ -46,6 +46,12 @@ add_test(NAME Tools.StrengthCheckOnATinyBudget
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/strength_tiny.sh)
 set_tests_properties(Tools.StrengthCheckOnATinyBudget PROPERTIES
   ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
+# The kill-soak's short version: ten SIGKILLs of the loop, then the store's checks.
+add_test(NAME Tools.SoakOfTenKillsLeavesAWholeStore
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/soak --kills 10 --generations 4
+                 --arbor $<TARGET_FILE:arbor>)
+set_tests_properties(Tools.SoakOfTenKillsLeavesAWholeStore PROPERTIES
+  PASS_REGULAR_EXPRESSION "soak: every check passed")
 # A tiny ladder: the script runs every rung and reads every score line.
 add_test(NAME Tools.StrategoLadderReadsEveryRung
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stratego_ladder 4 30 uniform)

@@ -21,6 +21,11 @@ option(ARBOR_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(ARBOR_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# No fused multiply-add unless the source asks for it: GCC contracts a * b + c
+# into one FMA at -O2 and above only, so the search's floating point (and the
+# trees, games and bench signature built on it) would differ between the
+# optimised and the sanitizer builds. nn/ opts back in for its kernels.
+add_compile_options(-ffp-contract=off)
 # GCC 12 reports -Wrestrict inside libstdc++ for ordinary std::string
 # concatenation at -O2 and above (GCC bug 105329, fixed in GCC 13).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

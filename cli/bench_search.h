@@ -24,8 +24,9 @@ struct BenchResult {
 
 BenchResult run_search_bench();
 
-// What run_search_bench() gives in the Release build (-O3 -march=native).
-// Change it only in a commit that says why the search changed.
-inline constexpr std::uint64_t kBenchSignature = 534840;
+// What run_search_bench() gives in every build (Release and the sanitizer
+// builds alike since -ffp-contract=off). Change it only in a commit that
+// says why the search changed.
+inline constexpr std::uint64_t kBenchSignature = 538839;
 
 }  // namespace arbor::cli

@@ -1,6 +1,9 @@
 add_library(arbor_nn STATIC net_config.cpp winograd.cpp model.cpp loss.cpp optimizer.cpp training.cpp
   inference.cpp weight_file.cpp mlp.cpp linear_policy.cpp)
 target_link_libraries(arbor_nn PUBLIC arbor_core PRIVATE Eigen3::Eigen)
+# The convolution kernels are written for the compiler to vectorise into
+# FMAs; their results are checked to a tolerance, not bit for bit.
+target_compile_options(arbor_nn PRIVATE -ffp-contract=fast)
 # Eigen unoptimised is two orders of magnitude slower; the debug and
 # sanitizer builds still check this code (bounds, UB), just optimised.
 # Line tables (-g1) are what sanitizer reports need; full debug information

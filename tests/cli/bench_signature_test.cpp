@@ -25,12 +25,9 @@ TEST(BenchSignature, EqualsThePinnedValue) {
   // Pinned, as a chess engine pins its bench node count: a commit that
   // changes how the search behaves changes this value, and says why in its
   // message. scripts/test checks `arbor bench` against the same number.
-#ifndef NDEBUG
-  // The sanitizer build (-Og) grows another tree on the empty 9x9 board
-  // (235,477 nodes against 231,478; every other line the same), so the pin
-  // holds for the optimised build only until that difference is found.
-  GTEST_SKIP() << "the pin is the Release build's";
-#endif
+  // Every build: the sanitizer build (-Og) once grew another tree on the
+  // empty 9x9 board, as the optimised build contracted the search's
+  // multiply-adds into FMAs; with contraction off both grow the same.
   EXPECT_EQ(cli::run_search_bench().signature, cli::kBenchSignature);
 }
 

@@ -71,6 +71,37 @@ double loss_of(PolicyValueNet<double>& net, const Targets& t, int n, std::vector
   return loss.policy + loss.value + net.l2_penalty(kL2);
 }
 
+// Compares every trainable weight's grad (from backward()) with the central
+// difference of `loss`; returns how many weights were checked, stopping at
+// the first mismatch.
+template <class Loss>
+int check_finite_differences(PolicyValueNet<double>& net, Loss&& loss) {
+  int checked = 0;
+  for (auto& t : net.tensors()) {
+    if (!t.trainable()) continue;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double saved = t.value[i];
+      const double eps = 1e-6;
+      t.value[i] = saved + eps;
+      net.weights_changed();
+      const double up = loss();
+      t.value[i] = saved - eps;
+      net.weights_changed();
+      const double down = loss();
+      t.value[i] = saved;
+      net.weights_changed();
+      const double numeric = (up - down) / (2 * eps);
+      if (std::abs(t.grad[i] - numeric) > 1e-6 + 1e-5 * std::abs(numeric)) {
+        ADD_FAILURE() << t.name << "[" << i << "]: analytic " << t.grad[i] << ", numeric "
+                      << numeric;
+        return checked;
+      }
+      ++checked;
+    }
+  }
+  return checked;
+}
+
 TEST(NetGradient, EveryTensorMatchesFiniteDifferences) {
   const NetConfig c = tiny_config();
   Rng rng(7);
@@ -89,26 +120,8 @@ TEST(NetGradient, EveryTensorMatchesFiniteDifferences) {
   net.backward(dl, dv);
   net.add_l2_gradient(kL2);
 
-  int checked = 0;
-  for (auto& t : net.tensors()) {
-    if (!t.trainable()) continue;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const double saved = t.value[i];
-      const double eps = 1e-6;
-      t.value[i] = saved + eps;
-      net.weights_changed();
-      const double up = loss_of(net, targets, n, nullptr, nullptr);
-      t.value[i] = saved - eps;
-      net.weights_changed();
-      const double down = loss_of(net, targets, n, nullptr, nullptr);
-      t.value[i] = saved;
-      const double numeric = (up - down) / (2 * eps);
-      const double analytic = t.grad[i];
-      ASSERT_NEAR(analytic, numeric, 1e-6 + 1e-5 * std::abs(numeric)) << t.name << "[" << i << "]";
-      ++checked;
-    }
-  }
-  net.weights_changed();
+  const int checked =
+      check_finite_differences(net, [&] { return loss_of(net, targets, n, nullptr, nullptr); });
   EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
 }
 
@@ -171,27 +184,13 @@ TEST(NetGradient, AuxHeadsMatchFiniteDifferences) {
   net.zero_grad();
   net.backward(g[0], g[1], {g[2], g[3]});
   net.add_l2_gradient(kL2);
-  int checked = 0, aux_tensors = 0;
-  for (auto& t : net.tensors()) {
-    if (!t.trainable()) continue;
-    aux_tensors += t.name.starts_with("ownership.") || t.name.starts_with("score.");
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const double saved = t.value[i];
-      const double eps = 1e-6;
-      t.value[i] = saved + eps;
-      net.weights_changed();
-      const double up = aux_loss_of(net, targets, aux, n, nullptr);
-      t.value[i] = saved - eps;
-      net.weights_changed();
-      const double down = aux_loss_of(net, targets, aux, n, nullptr);
-      t.value[i] = saved;
-      const double numeric = (up - down) / (2 * eps);
-      ASSERT_NEAR(t.grad[i], numeric, 1e-6 + 1e-5 * std::abs(numeric)) << t.name << "[" << i << "]";
-      ++checked;
-    }
-  }
-  net.weights_changed();
+  int aux_tensors = 0;
+  for (const auto& t : net.tensors())
+    aux_tensors +=
+        t.trainable() && (t.name.starts_with("ownership.") || t.name.starts_with("score."));
   EXPECT_EQ(aux_tensors, 4);
+  const int checked =
+      check_finite_differences(net, [&] { return aux_loss_of(net, targets, aux, n, nullptr); });
   EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
 }
 

@@ -63,8 +63,8 @@ struct ZeroConfig {
   double l2 = 1e-4;
   double weight_decay = 0;
   double value_weight = 1.0;
-  double ownership_weight = 1.5;
-  double score_weight = 0.5;
+  double ownership_weight = selfplay::TrainConfig{}.ownership_weight;
+  double score_weight = selfplay::TrainConfig{}.score_weight;
   // gating
   int gate_games = 20;
   int gate_visits = 50;

@@ -24,6 +24,19 @@ void add_engine_options(Options& options, EngineSettings& e, const std::string& 
   add_search_options(options, e, prefix);
 }
 
+const EngineEntry& engine_entry(const EngineSettings& e) {
+  const EngineEntry* entry = find_engine(e.engine);
+  if (entry == nullptr) throw ConfigError("engine: no engine is called '" + e.engine + "'");
+  return *entry;
+}
+
+void check_plays(const EngineSettings& e, std::string_view game) {
+  const EngineEntry& entry = engine_entry(e);
+  if (!plays(entry, game))
+    throw ConfigError("engine " + e.engine + " does not play " + std::string(game) +
+                      " (it plays: " + entry.games + ")");
+}
+
 std::string engine_listing() {
   std::string out;
   for (const EngineEntry& entry : kEngines)

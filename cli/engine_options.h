@@ -2,30 +2,66 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "cli/options.h"
 #include "cli/players.h"
 
 namespace arbor::cli {
 
-// The engines, registered once: --engine's choices, its help and the
-// listing in `arbor --help` come from here; make_search_engine
-// (cli/search_engines.h) and the Stratego bots build them.
+// The engines, registered once: --engine's choices, its help, the listing
+// in `arbor --help` and which games an engine plays come from here. The
+// searches among them are built by their entries in cli/search_engines.h
+// (checked against this table at compile time), the Stratego bots in
+// cli/stratego_players.h.
 struct EngineEntry {
   const char* name;
   const char* summary;
+  const char* games;  // the games it plays: their kNames, separated by spaces
+  bool uses_nets;     // plays only the board its nets were trained for
 };
+inline constexpr const char* kBoardGames = "go gomoku tictactoe nim";
 inline constexpr EngineEntry kEngines[] = {
-    {"uct", "UCT with random rollouts (Stratego: information-set MCTS)"},
-    {"random", "uniform random moves"},
-    {"zero", "Arbor-Zero: PUCT with a policy-value net (--model; 9x9 Go: the shipped net)"},
+    {"uct", "UCT with random rollouts (Stratego: information-set MCTS)",
+     "go gomoku tictactoe nim stratego", false},
+    {"random", "uniform random moves", "go gomoku tictactoe nim stratego", false},
+    {"zero", "Arbor-Zero: PUCT with a policy-value net (--model; 9x9 Go: the shipped net)",
+     kBoardGames, true},
     {"alphago",
      "AlphaGo-style: PUCT with the SL policy (--model), the value net (--value-model) and "
-     "rollouts (--rollout-model) mixed by --lambda (9x9 Go: the shipped nets)"},
-    {"greedy", "Stratego: takes known weaker pieces, keeps clear of known stronger ones"},
-    {"pimc", "Stratego: UCT on dealt states of the hidden ranks (PIMC)"},
-    {"ismcts", "Stratego: single-observer information-set MCTS"},
+     "rollouts (--rollout-model) mixed by --lambda (9x9 Go: the shipped nets)",
+     "go", true},
+    {"greedy", "Stratego: takes known weaker pieces, keeps clear of known stronger ones",
+     "stratego", false},
+    {"pimc", "Stratego: UCT on dealt states of the hidden ranks (PIMC)", "stratego", false},
+    {"ismcts", "Stratego: single-observer information-set MCTS", "stratego", false},
 };
+
+// The entry named `name`, or nullptr.
+constexpr const EngineEntry* find_engine(std::string_view name) {
+  for (const EngineEntry& entry : kEngines)
+    if (name == entry.name) return &entry;
+  return nullptr;
+}
+
+// Whether `entry` plays the game called `game` (a kName).
+constexpr bool plays(const EngineEntry& entry, std::string_view game) {
+  std::string_view games = entry.games;
+  while (!games.empty()) {
+    const std::size_t space = games.find(' ');
+    if (games.substr(0, space) == game) return true;
+    games = space == std::string_view::npos ? std::string_view() : games.substr(space + 1);
+  }
+  return false;
+}
+
+// The entry of `e`'s engine; throws ConfigError for a name not registered
+// (--engine's choices keep the command line from giving one).
+const EngineEntry& engine_entry(const EngineSettings& e);
+
+// Throws ConfigError, naming the games it does play, unless `e`'s engine
+// plays the game called `game` (a kName).
+void check_plays(const EngineSettings& e, std::string_view game);
 
 // "name: summary" a line, for help texts.
 std::string engine_listing();

@@ -1,16 +1,14 @@
 #include "cli/game_players.h"
 
 #include "cli/search_engines.h"
-#include "cli/shipped_models.h"
 #include "cli/stratego_players.h"
 
 namespace arbor::cli {
 
 template <Game S>
 std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& example) {
+  check_plays(e, S::kName);
   if constexpr (std::is_same_v<S, stratego::State>) {
-    if (e.engine == "zero" || e.engine == "alphago")
-      throw ConfigError("engine " + e.engine + " does not play Stratego");
     StrategoBotSettings s;
     s.kind = e.engine;
     s.playouts = e.playouts > 0 ? e.playouts : 1000;
@@ -25,8 +23,6 @@ std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& ex
   } else {
     if (e.engine == "random")
       return std::make_unique<RandomPlayer<S>>(static_cast<std::uint64_t>(e.seed));
-    if (e.engine != "uct" && !searches_with_nets(e))
-      throw ConfigError("engine '" + e.engine + "' plays Stratego only");
     if constexpr (std::is_same_v<S, go::State>) {
       if (example.size() == 9) {
         EngineSettings shipped = e;

@@ -131,12 +131,9 @@ Command add_gomocup_command(CLI::App& parent) {
   return {app, [cfg, options] {
             options->resolve();
             if (options->print_config_if_requested()) return 0;
-            const std::string& e = cfg->engine.engine;
-            if (e != "uct" && e != "random" && e != "zero")
-              throw ConfigError("engine: the gomoku brain plays uct, random or zero, not " + e);
-            if (e == "zero") {
-              if (cfg->engine.model.empty())
-                throw ConfigError("model: --engine zero needs a weight file (--model)");
+            check_plays(cfg->engine, gomoku::State::kName);
+            SearchEngines::check_files_given(cfg->engine);
+            if (searches_with_nets(cfg->engine)) {
               // A missing or damaged file stops the brain now; which board
               // the net plays is checked at START.
               try {

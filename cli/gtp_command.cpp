@@ -177,8 +177,7 @@ std::unique_ptr<gtp::GoPlayer> make_go_player(GtpCommandConfig cfg) {
   const EngineSettings& e = cfg.engine;
   if (e.engine == "random")
     return std::make_unique<RandomGoPlayer>(static_cast<std::uint64_t>(e.seed));
-  if (e.engine != "uct" && !searches_with_nets(e))
-    throw ConfigError("engine '" + e.engine + "' does not play Go");
+  check_plays(e, go::State::kName);
   // A net plays the board it was trained for; UCT any board.
   int net_size = 0;
   if (searches_with_nets(e) && !e.model.empty()) net_size = go_size_of_net(e.model, "model");

@@ -7,10 +7,13 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
+#include "cli/engine_options.h"
 #include "cli/options.h"
 #include "cli/players.h"
+#include "cli/shipped_models.h"
 #include "cli/zero_run.h"
 #include "engine/batching_evaluator.h"
 #include "engine/mixed_evaluator.h"
@@ -61,14 +64,14 @@ using AlphaGoLeaf = MixedEvaluator<
     PriorAndValue<BatchingEvaluator<S, nn::InferenceNet>, BatchingEvaluator<S, nn::InferenceNet>>,
     PolicyRollout<nn::LinearPolicy>>;
 
-// The three files of AlphaGo-style search, loaded and checked against the
-// game: the SL policy net, the value net (needed unless lambda is 1) and
-// the fast rollout policy (optional: random rollouts without it).
+// The three files of AlphaGo-style search (AlphaGoSearch::check_files_given
+// has seen them named), loaded and checked against the game: the SL policy net, the value net
+// (needed unless lambda is 1) and the fast rollout policy (optional: random rollouts without it).
 template <Game S>
 class AlphaGoNets {
  public:
   AlphaGoNets(const EngineSettings& e, const S& example)
-      : lambda_(static_cast<float>(e.lambda)), prior_(checked(e), example, "model") {
+      : lambda_(static_cast<float>(e.lambda)), prior_(e.model, example, "model") {
     if (e.lambda < 1.0) value_.emplace(e.value_model, example, "value-model");
     if (!e.rollout_model.empty()) {
       try {
@@ -90,13 +93,6 @@ class AlphaGoNets {
   }
 
  private:
-  static const std::string& checked(const EngineSettings& e) {
-    if (e.model.empty())
-      throw ConfigError("model: --engine alphago needs the SL policy net (--model)");
-    if (e.lambda < 1.0 && e.value_model.empty())
-      throw ConfigError("value-model: --engine alphago with lambda below 1 needs a value net");
-    return e.model;
-  }
   float lambda_;
   LoadedNetForSearch<S> prior_;
   std::optional<LoadedNetForSearch<S>> value_;
@@ -115,35 +111,118 @@ inline int go_size_of_net(const std::string& path, const std::string& flag) {
 
 // Whether the engine `e` names searches with nets (and plays only the board
 // they were trained for).
-inline bool searches_with_nets(const EngineSettings& e) {
-  return e.engine == "zero" || e.engine == "alphago";
-}
+inline bool searches_with_nets(const EngineSettings& e) { return engine_entry(e).uses_nets; }
 
-// Builds the search the engine `e` names, for a game like `example`, and
-// hands its parts to `make(config, evaluator, keep_alive)` (keep_alive
-// holds the nets the evaluator points into); returns what `make` returns,
-// which must be one type for every evaluator. The one place an engine name
-// becomes a search. Throws ConfigError for an engine that does not search
-// this game, or a net file that is missing, damaged or for another game.
-template <Game S, class Make>
-auto make_search_engine(const EngineSettings& e, const S& example, Make&& make) {
-  if (e.engine == "zero") {
+// What a front end's `make(config, evaluator, keep_alive)` returns: one type
+// for every evaluator.
+template <class Make>
+using SearchMade =
+    std::invoke_result_t<Make&, const SearchConfig&, RolloutEvaluator, std::shared_ptr<const void>>;
+
+// The searching engines, an entry each: its name in kEngines, the shipped
+// 9x9 nets it plays when not given its own, and how its search is built for
+// a game like `example`: `build` hands `make` the search configuration, the
+// leaf evaluator and what keeps the evaluator's nets alive.
+struct UctSearch {
+  static constexpr std::string_view name = "uct";
+  static void use_shipped_go9_nets(EngineSettings&) {}
+  static void check_files_given(const EngineSettings&) {}
+  template <Game S, class Make>
+  static SearchMade<Make> build(const EngineSettings& e, const S&, Make& make) {
+    return make(search_config_of(e), RolloutEvaluator{}, std::shared_ptr<const void>());
+  }
+};
+
+struct ZeroSearch {
+  static constexpr std::string_view name = "zero";
+  static void use_shipped_go9_nets(EngineSettings& e) {
+    if (e.model.empty()) e.model = shipped_model("go9-zero.arbnn");
+  }
+  static void check_files_given(const EngineSettings& e) {
     if (e.model.empty()) throw ConfigError("model: --engine zero needs a weight file (--model)");
+  }
+  template <Game S, class Make>
+  static SearchMade<Make> build(const EngineSettings& e, const S& example, Make& make) {
+    check_files_given(e);
     auto net = std::make_shared<LoadedNetForSearch<S>>(e.model, example, "model");
     return make(puct_config_of(e), net->evaluator(), std::shared_ptr<const void>(net));
   }
-  if (e.engine == "alphago") {
-    // The AlphaGo pipeline (its rollout features, its nets) is Go's.
+};
+
+struct AlphaGoSearch {
+  static constexpr std::string_view name = "alphago";
+  static void use_shipped_go9_nets(EngineSettings& e) {
+    // The three belong together: a policy given by hand keeps the rest as given.
+    if (!e.model.empty()) return;
+    const auto fill = [](std::string& field, const char* file) {
+      if (field.empty()) field = shipped_model(file);
+    };
+    fill(e.model, "go9-alphago-sl-policy.arbnn");
+    fill(e.value_model, "go9-alphago-value.arbnn");
+    fill(e.rollout_model, "go9-alphago-rollout.arblin");
+  }
+  static void check_files_given(const EngineSettings& e) {
+    if (e.model.empty())
+      throw ConfigError("model: --engine alphago needs the SL policy net (--model)");
+    if (e.lambda < 1.0 && e.value_model.empty())
+      throw ConfigError("value-model: --engine alphago with lambda below 1 needs a value net");
+  }
+  template <Game S, class Make>
+  static SearchMade<Make> build(const EngineSettings& e, const S& example, Make& make) {
+    check_files_given(e);
+    // The AlphaGo pipeline (its rollout features, its nets) is Go's; its
+    // entry in kEngines says so to every front end.
     if constexpr (std::is_same_v<S, go::State>) {
       auto nets = std::make_shared<AlphaGoNets<S>>(e, example);
       return make(puct_config_of(e), nets->leaf(), std::shared_ptr<const void>(nets));
     } else {
+      (void)example;
       throw ConfigError("engine alphago plays Go only");
     }
   }
-  if (e.engine != "uct") throw ConfigError("engine '" + e.engine + "' does not search this game");
-  return make(search_config_of(e), RolloutEvaluator{}, std::shared_ptr<const void>());
+};
+
+// The registry of the searching engines: an engine name to its entry.
+template <class... Engines>
+struct SearchEngineRegistry {
+  static_assert(((find_engine(Engines::name) != nullptr) && ...),
+                "every search is an engine of kEngines");
+
+  // Builds the search `e` names, for a game like `example`, and returns
+  // what `make` returns. Throws ConfigError for an engine that does not
+  // search this game, or a net file that is missing, damaged or for
+  // another game.
+  template <Game S, class Make>
+  static SearchMade<Make> build(const EngineSettings& e, const S& example, Make& make) {
+    std::optional<SearchMade<Make>> made;
+    ((e.engine == Engines::name && (made.emplace(Engines::build(e, example, make)), true)) || ...);
+    if (!made) throw ConfigError("engine '" + e.engine + "' does not search this game");
+    return std::move(*made);
+  }
+
+  static void use_shipped_go9_nets(EngineSettings& e) {
+    ((e.engine == Engines::name ? Engines::use_shipped_go9_nets(e) : void()), ...);
+  }
+
+  // Throws ConfigError when the weight files `e`'s engine needs are not
+  // named (whether they load is known only for a game: see build).
+  static void check_files_given(const EngineSettings& e) {
+    ((e.engine == Engines::name ? Engines::check_files_given(e) : void()), ...);
+  }
+};
+using SearchEngines = SearchEngineRegistry<UctSearch, ZeroSearch, AlphaGoSearch>;
+
+// The search the engine `e` names, built for a game like `example`; see
+// SearchEngineRegistry::build. The one place an engine name becomes a search.
+template <Game S, class Make>
+auto make_search_engine(const EngineSettings& e, const S& example, Make&& make) {
+  return SearchEngines::build(e, example, make);
 }
+
+// For 9x9 Go: the shipped nets that `e`'s engine needs and was not given
+// (zero: go9-zero.arbnn; alphago: the SL policy, the value net and the
+// rollout policy). Other engines are left as they are.
+inline void use_shipped_go9_nets(EngineSettings& e) { SearchEngines::use_shipped_go9_nets(e); }
 
 // The player at the board for `arbor play` and `arbor duel`.
 template <Game S>

@@ -22,3 +22,5 @@ target_link_libraries(cli_alphago_test PRIVATE arbor_selfplay arbor_nn arbor_gam
 target_compile_definitions(cli_alphago_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>"
   ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(cli_alphago_test arbor)
+arbor_test(cli_engine_registry_test engine_registry_test.cpp)
+target_link_libraries(cli_engine_registry_test PRIVATE arbor_cli_lib)

@@ -302,7 +302,9 @@ TEST(AlphaGoCli, ClearErrors) {
   const auto gomoku = testing::run_process({ARBOR_BINARY, "duel", "--game", "gomoku", "--a-engine",
                                             "alphago", "--a-model", "x", "--a-lambda", "1"});
   EXPECT_EQ(gomoku.exit_code, 2);
-  EXPECT_NE(gomoku.err.find("engine alphago plays Go only"), std::string::npos) << gomoku.err;
+  EXPECT_NE(gomoku.err.find("engine alphago does not play gomoku (it plays: go)"),
+            std::string::npos)
+      << gomoku.err;
   const auto nowhere = testing::run_process(
       {ARBOR_BINARY, "import-sgf", "--db", db, "--size", "5", "--path", dir.file("none")});
   EXPECT_EQ(nowhere.exit_code, 2);

@@ -70,18 +70,17 @@ T integer_value(const toml::node& node, const std::string& key, const std::strin
   return static_cast<T>(x);
 }
 
+ConfigError parse_error_of(const toml::parse_error& err, const std::string& path) {
+  std::ostringstream os;
+  os << path << ":" << err.source().begin.line << ":" << err.source().begin.column << ": "
+     << err.description();
+  return ConfigError(os.str());
+}
+
 }  // namespace
 
-void Options::load_file(const std::string& path) {
-  toml::table table;
-  try {
-    table = toml::parse_file(path);
-  } catch (const toml::parse_error& err) {
-    std::ostringstream os;
-    os << path << ":" << err.source().begin.line << ":" << err.source().begin.column << ": "
-       << err.description();
-    throw ConfigError(os.str());
-  }
+template <class Table>
+void Options::load_table(const Table& table, const std::string& path) {
   std::set<std::string> known;
   for (Entry& e : entries_) {
     known.insert(e.key);
@@ -120,6 +119,14 @@ void Options::load_file(const std::string& path) {
   }
 }
 
+void Options::load_file(const std::string& path) {
+  try {
+    load_table(toml::parse_file(path), path);
+  } catch (const toml::parse_error& err) {
+    throw parse_error_of(err, path);
+  }
+}
+
 void Options::check(const Entry& e) const {
   std::visit(
       [&](auto* field) {
@@ -152,6 +159,15 @@ bool Options::given(const std::string& key) const {
 
 void Options::resolve() {
   if (!config_path_.empty()) load_file(config_path_);
+  for (const Entry& e : entries_) check(e);
+}
+
+void Options::resolve_text(const std::string& toml_text, const std::string& source) {
+  try {
+    load_table(toml::parse(toml_text, source), source);
+  } catch (const toml::parse_error& err) {
+    throw parse_error_of(err, source);
+  }
   for (const Entry& e : entries_) check(e);
 }
 

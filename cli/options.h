@@ -44,6 +44,9 @@ class Options {
   // Reads the config file if one was named, then checks every value.
   // Throws ConfigError. Call after the command line has been parsed.
   void resolve();
+  // As resolve(), with a config file's text in place of the file (`source`
+  // names it in messages): for tests and fuzzing.
+  void resolve_text(const std::string& toml_text, const std::string& source);
 
   // With --print-config: prints the resolved configuration as TOML on
   // stdout and returns true (the command then stops).
@@ -65,6 +68,9 @@ class Options {
   };
   Entry& push(const std::string& key, Field field, CLI::Option* option);
   void load_file(const std::string& path);
+  // A parsed TOML table (a template so that toml++'s header stays in options.cpp).
+  template <class Table>
+  void load_table(const Table& table, const std::string& path);
   void check(const Entry& e) const;
 
   CLI::App& app_;

@@ -275,7 +275,7 @@ class PostgresStore final : public Store {
       const std::int64_t top = db_.query("SELECT coalesce(max(id), 0) FROM samples").integer(0, 0);
       if (top == 0) return out;
       const std::int64_t low = db_.query("SELECT coalesce(min(id), 0) FROM samples WHERE id > $1",
-                                         {std::max<std::int64_t>(0, top - window)})
+                                         {rows::window_floor(top, window)})
                                    .integer(0, 0);
       // One round trip for all n draws, in the order drawn (a pick may
       // repeat: draws are with replacement).

@@ -147,7 +147,10 @@ Database::Database(const std::string& path, ReadOnly) : path_(path) {
   // index does not exist and cannot be made (a read-only folder); nobody
   // can be writing such a file, so it is read as immutable.
   const int rc = sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
-  if (rc == SQLITE_OK) return;
+  if (rc == SQLITE_OK) {
+    close_if_damaged();
+    return;
+  }
   const int primary = rc & 0xff;
   if (primary != SQLITE_CANTOPEN && primary != SQLITE_READONLY) {
     const std::string msg = path_ + ": cannot read the database: " + sqlite3_errmsg(db_);
@@ -168,10 +171,12 @@ Database::Database(const std::string& path, ReadOnly) : path_(path) {
                      "only a connection allowed to write to the folder can read (open it once "
                      "where it can be written)");
   open(file_uri(path, "mode=ro&immutable=1"), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+  close_if_damaged();
 }
 
 Database::Database(const std::string& path, bool create) : path_(path) {
   open(path, SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0));
+  close_if_damaged();
   try {
     // Processes opening a new file at once (a tournament's first matches,
     // workers of a new run) race to switch it to WAL, and SQLite reports
@@ -184,6 +189,34 @@ Database::Database(const std::string& path, bool create) : path_(path) {
     db_ = nullptr;
     throw;
   }
+}
+
+void Database::close_if_damaged() {
+  // The first line quick_check reports ("ok" for a sound file), or SQLite's
+  // error when the check itself cannot run (a file that is no database).
+  std::string first;
+  const auto keep_first = [](void* out, int columns, char** values, char**) {
+    auto& text = *static_cast<std::string*>(out);
+    if (text.empty() && columns > 0 && values[0] != nullptr) text = values[0];
+    return 0;
+  };
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db_, "PRAGMA quick_check", keep_first, &first, &err) & 0xff;
+  if (rc != SQLITE_OK) {
+    first = err != nullptr ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    if (rc != SQLITE_CORRUPT && rc != SQLITE_NOTADB) {  // e.g. locked: not known to be damaged
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw StoreError(path_ + ": cannot read the database: " + first);
+    }
+  }
+  if (first == "ok") return;
+  sqlite3_close(db_);
+  db_ = nullptr;
+  throw StoreError(path_ + ": the database is damaged (SQLite's quick check: " + first +
+                   "); nothing was written to it: restore it from a copy, or salvage what it "
+                   "holds with the sqlite3 shell's .recover");
 }
 
 Database::~Database() { sqlite3_close(db_); }

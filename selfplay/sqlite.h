@@ -43,7 +43,11 @@ class Statement {
 class Database {
  public:
   // Opens (creating if asked) with WAL, synchronous=NORMAL and a busy
-  // timeout, so that concurrent writers queue rather than fail.
+  // timeout, so that concurrent writers queue rather than fail. Both
+  // constructors refuse a damaged file (PRAGMA quick_check: linear in the
+  // file, about 70 ms for 30 MB) before anything reads or writes it:
+  // SQLite notices some damage only there, and a write on top of damage it
+  // has not noticed can lose what is stored.
   Database(const std::string& path, bool create);
   // Opens for reading only, changing nothing: a store on read-only media or
   // in a folder the user may not write to (where SQLite cannot make the WAL
@@ -67,6 +71,9 @@ class Database {
  private:
   void begin_immediate();
   void open(const std::string& name, int flags);
+  // Closes the connection and throws StoreError when SQLite's quick check
+  // finds the file damaged.
+  void close_if_damaged();
   sqlite3* db_ = nullptr;
   std::string path_;
 };

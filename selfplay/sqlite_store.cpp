@@ -253,7 +253,7 @@ class SqliteStore final : public Store {
       const std::int64_t count = scalar("SELECT count(*) FROM samples");
       if (count == 0) return out;
       const std::int64_t low = scalar_bound("SELECT coalesce(min(id), 0) FROM samples WHERE id > ?",
-                                            std::max<std::int64_t>(0, top - window));
+                                            rows::window_floor(top, window));
       Statement st(
           db_.handle(),
           "SELECT s.id, s.ply, s.policy, s.z, g.moves FROM samples s JOIN games g ON g.id = s.game "

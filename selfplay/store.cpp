@@ -52,6 +52,11 @@ void split_at_sample(const std::string& moves, std::int64_t ply, std::int64_t sa
 }
 
 std::vector<std::int64_t> window_picks(std::int64_t low, std::int64_t top, int n, Rng& rng) {
+  // Only a damaged store (a corrupt index, ids rewritten) has its newest id
+  // below the window's oldest.
+  if (top < low)
+    throw StoreError("the samples' ids run from " + std::to_string(low) + " down to " +
+                     std::to_string(top) + ": the store is damaged");
   std::vector<std::int64_t> out;
   out.reserve(static_cast<std::size_t>(std::max(n, 0)));
   const auto span = static_cast<std::uint64_t>(top - low + 1);

@@ -21,6 +21,12 @@ std::vector<int> split_moves(const std::string& s, const std::string& where);
 void split_at_sample(const std::string& moves, std::int64_t ply, std::int64_t sample,
                      const std::string& where, std::vector<int>& before, std::vector<int>& after);
 
+// The id above which the newest `window` samples lie, for a newest id
+// `top` (any value a damaged store may hold: no overflow).
+inline std::int64_t window_floor(std::int64_t top, std::int64_t window) {
+  return window >= 0 && top > window ? top - window : 0;
+}
+
 // The ids sample_window() reads, drawn uniformly from [low, top]: one
 // sequence for both backends, so a seed draws the same samples from either.
 std::vector<std::int64_t> window_picks(std::int64_t low, std::int64_t top, int n, Rng& rng);

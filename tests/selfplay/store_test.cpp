@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <thread>
 
@@ -373,6 +374,50 @@ TEST(Store, BadFilesGiveClearErrorsAndLoseNothing) {
         path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   }
   EXPECT_EQ(open_store(path, false)->game_count(), 1);
+}
+
+// Structural damage (a table page claiming more cells than it can hold)
+// that SQLite would meet only on the page: the open refuses the file,
+// naming it and the damage, before writing a byte of it.
+TEST(Store, ADamagedFileIsRefusedAtOpenAndNotWritten) {
+  testing::TempDir dir;
+  const std::string path = dir.file("run.sqlite");
+  {
+    auto store = open_store(path);
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) store->add_game(synthetic_game(seed, "w"));
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t page =
+      (static_cast<unsigned char>(bytes[16]) << 8) | static_cast<unsigned char>(bytes[17]);
+  ASSERT_GE(page, 512u);
+  ASSERT_GT(bytes.size() / page, 3u);
+  std::size_t damaged = 0;
+  for (std::size_t p = 1; p < bytes.size() / page && damaged == 0; ++p)
+    if (bytes[p * page] == 0x0D) damaged = p;  // a leaf page of a table, not the first
+  ASSERT_NE(damaged, 0u);
+  bytes[damaged * page + 3] = static_cast<char>(0xFF);  // its cell count: 65,535
+  bytes[damaged * page + 4] = static_cast<char>(0xFF);
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+
+  for (const bool read_only : {false, true}) {
+    try {
+      if (read_only)
+        open_store_read_only(path);
+      else
+        open_store(path, false)->add_game(synthetic_game(99, "w"));
+      ADD_FAILURE() << "a damaged store opened";
+    } catch (const StoreError& e) {
+      EXPECT_NE(std::string(e.what()).find("run.sqlite: the database is damaged"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), bytes) << "the file was written";
 }
 
 // A fleet's shape: eight writer processes and a trainer (reading windows,

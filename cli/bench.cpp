@@ -4,6 +4,8 @@
 //   arbor bench threads            UCT playouts/s, 1 against 2 threads, side by side
 //   arbor bench nn                 network positions/s and training samples/s
 //   arbor bench gomoku             gomoku playouts/s on the empty 15x15 board
+//   arbor bench time               move times against their budgets (a clock, or --seconds)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -11,7 +13,9 @@
 #include "cli/bench_nn.h"
 #include "cli/bench_search.h"
 #include "cli/command.h"
+#include "cli/engine_options.h"
 #include "cli/options.h"
+#include "cli/search_engines.h"
 #include "cli/zero_run.h"
 #include "core/time_control.h"
 #include "engine/mcts.h"
@@ -194,51 +198,79 @@ struct TimeBenchConfig {
   double main_time = 5.0;
   double period = 1.0;
   int stones = 10;
-  int threads = 2;
+  // The engine (uct by default; zero and alphago with the shipped 9x9 nets
+  // unless given others), its threads and knobs; --seconds gives every move
+  // that budget instead of the Canadian clock's.
+  EngineSettings engine = [] {
+    EngineSettings e;
+    e.playouts = 0;  // the clock or --seconds decides, never a playout cap
+    e.threads = 2;
+    return e;
+  }();
 };
 
-// Self-play on 9x9 under a Canadian clock: every move's wall time (tree
-// reuse, search, answer) against the budget the time manager gave it.
-int run_time_bench(const TimeBenchConfig& cfg) {
+// Self-play on 9x9, every move's wall time (tree reuse, search, the move
+// chosen) against its budget: under a Canadian clock, or a fixed budget.
+template <class E>
+int time_moves(const TimeBenchConfig& cfg, SearchConfig config, E evaluator) {
+  const bool fixed = cfg.engine.seconds > 0;
   const TimeSettings settings{cfg.main_time, Overtime::kCanadian, cfg.period, cfg.stones, 0, false};
-  SearchConfig config;
-  config.threads = cfg.threads;
-  config.expand_visits = 8;
   config.max_memory = std::size_t{1} << 30;
-  Mcts<go::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
-  double worst = -1e9, total_budget = 0, total_used = 0;
-  int moves = 0, games = 0, lost_on_time = 0;
-  while (moves < cfg.moves) {
+  Mcts<go::State, E> mcts(config, std::move(evaluator));
+  std::vector<double> over;  // used - budget, a move
+  double total_budget = 0, total_used = 0;
+  int games = 0, lost_on_time = 0;
+  while (static_cast<int>(over.size()) < cfg.moves) {
     go::State state(9);
     Clock clocks[2] = {start_clock(settings), start_clock(settings)};
     mcts.set_root(state);
     ++games;
-    while (!state.is_terminal() && moves < cfg.moves) {
+    while (!state.is_terminal() && static_cast<int>(over.size()) < cfg.moves) {
       Clock& clock = clocks[state.to_move()];
-      const double budget = move_budget(settings, clock, state.ply(), 81);
+      const double budget =
+          fixed ? cfg.engine.seconds : move_budget(settings, clock, state.ply(), 81);
       const auto t0 = std::chrono::steady_clock::now();
       SearchLimits limits;
-      limits.seconds = budget;
-      const SearchSummary s = mcts.search(limits);
-      const Action a = s.best_action();
+      limits.seconds = search_seconds_for(budget);
+      const Action a = mcts.search(limits).best_action();
       mcts.advance(a);
       const double used =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      worst = std::max(worst, used - budget);
+      over.push_back(used - budget);
       total_budget += budget;
       total_used += used;
-      if (!charge(settings, clock, used)) ++lost_on_time;
+      if (!fixed && !charge(settings, clock, used)) ++lost_on_time;
       state.apply(a);
-      ++moves;
     }
   }
-  std::printf("%d moves in %d games, %d threads, clock %.0f s + %.0f s per %d stones\n", moves,
-              games, cfg.threads, cfg.main_time, cfg.period, cfg.stones);
+  const int moves = static_cast<int>(over.size());
+  std::printf("%d moves in %d games, engine %s, %d threads, ", moves, games,
+              cfg.engine.engine.c_str(), config.threads);
+  if (fixed)
+    std::printf("%.3f s a move\n", cfg.engine.seconds);
+  else
+    std::printf("clock %.0f s + %.0f s per %d stones\n", cfg.main_time, cfg.period, cfg.stones);
   std::printf("mean budget %.1f ms, mean used %.1f ms\n", 1000 * total_budget / moves,
               1000 * total_used / moves);
-  std::printf("largest overrun of the budget: %.2f ms\n", 1000 * worst);
-  std::printf("lost on time: %d\n", lost_on_time);
+  std::sort(over.begin(), over.end());
+  const auto over_50ms = std::count_if(over.begin(), over.end(), [](double d) { return d > 0.05; });
+  std::printf(
+      "over the budget: median %.2f ms, 99th percentile %.2f ms, largest %.2f ms; %ld "
+      "moves more than 50 ms over\n",
+      1000 * over[over.size() / 2], 1000 * over[over.size() * 99 / 100], 1000 * over.back(),
+      static_cast<long>(over_50ms));
+  if (!fixed) std::printf("lost on time: %d\n", lost_on_time);
   return 0;
+}
+
+int run_time_bench(TimeBenchConfig cfg) {
+  use_shipped_go9_nets(cfg.engine);
+  return make_search_engine(
+      cfg.engine, go::State(9),
+      [&]<class E>(const SearchConfig& config, E evaluator, std::shared_ptr<const void> keep) {
+        (void)keep;  // alive until the bench returns
+        return time_moves(cfg, config, std::move(evaluator));
+      });
 }
 
 }  // namespace
@@ -255,7 +287,7 @@ Command add_bench_command(CLI::App& parent) {
   moptions->add("main-time", &mcfg->main_time, "Main time, seconds", 0.0, 86400.0);
   moptions->add("period", &mcfg->period, "Canadian period, seconds", 0.01, 86400.0);
   moptions->add("stones", &mcfg->stones, "Stones per period", 1, 1000);
-  moptions->add("threads", &mcfg->threads, "Search threads", 1, 256);
+  add_engine_options(*moptions, mcfg->engine, "");
   CLI::App* threads = add_subcommand(*app, "threads", "UCT playouts/s on 9x9, 1 against 2 threads");
   auto tcfg = std::make_shared<ThreadBenchConfig>();
   auto toptions = std::make_shared<Options>(*threads);

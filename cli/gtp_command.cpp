@@ -58,8 +58,8 @@ class SearchGoPlayer final : public gtp::GoPlayer {
     move.playouts = cfg_.engine.playouts;
     move.seconds = cfg_.engine.seconds;
     if (!limits.time.unlimited)
-      move.seconds =
-          move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size());
+      move.seconds = search_seconds_for(
+          move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size()));
     const SearchSummary& s =
         analysis == nullptr
             ? search_.search(move)

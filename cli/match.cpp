@@ -19,6 +19,7 @@
 #include "cli/options.h"
 #include "cli/sprt.h"
 #include "cli/stratego_match.h"
+#include "core/time_control.h"
 #include "games/gomoku/state.h"
 #include "gtp/gomocup_client.h"
 #include "gtp/gtp_client.h"
@@ -43,9 +44,14 @@ struct MatchConfig {
   int size = 0;        // 0: 9 for Go, 15 for gomoku
   double komi = 7.0;
   double move_timeout = 60.0;
-  int main_time = 0;  // GTP time_settings sent to both; 0 0 0: none
+  // The clock, sent to both and kept by the match as a referee would:
+  // main time, then Canadian byo-yomi (a period for so many stones) or with
+  // byo_yomi_periods Japanese (so many periods of byo_yomi_time each, by
+  // kgs-time_settings). 0 0 0: no clock.
+  int main_time = 0;
   int byo_yomi_time = 0;
   int byo_yomi_stones = 0;
+  int byo_yomi_periods = 0;
   std::string sgf_dir;
   std::string db;
   std::string sprt;    // "elo0,elo1": stop early once the test decides
@@ -58,10 +64,52 @@ struct GameResult {
   std::string reason;
   int moves = 0;
   double seconds[2] = {0, 0};  // per engine a, b
+  bool lost_on_time = false;
   std::string sgf;
   bool counted = false;           // scored on the board, not by resignation or forfeit
   bool scorer_disagreed = false;  // the scorer's winner is not Arbor's count's
 };
+
+// The match's clock as the time manager's settings.
+TimeSettings time_settings_of(const MatchConfig& cfg) {
+  TimeSettings t;
+  t.unlimited = false;
+  t.main_time = cfg.main_time;
+  t.period_time = cfg.byo_yomi_time;
+  if (cfg.byo_yomi_time == 0) {
+    t.overtime = Overtime::kNone;
+  } else if (cfg.byo_yomi_periods > 0) {
+    t.overtime = Overtime::kJapanese;
+    t.periods = cfg.byo_yomi_periods;
+  } else {
+    t.overtime = Overtime::kCanadian;
+    t.period_stones = std::max(cfg.byo_yomi_stones, 1);
+  }
+  return t;
+}
+
+std::string time_settings_command(const MatchConfig& cfg) {
+  const std::string main = std::to_string(cfg.main_time),
+                    period = std::to_string(cfg.byo_yomi_time);
+  if (cfg.byo_yomi_periods > 0)
+    return "kgs-time_settings byoyomi " + main + " " + period + " " +
+           std::to_string(cfg.byo_yomi_periods);
+  return "time_settings " + main + " " + period + " " +
+         std::to_string(cfg.byo_yomi_time == 0 ? 0 : std::max(cfg.byo_yomi_stones, 1));
+}
+
+// GTP's time_left for the mover: the main time left and 0 stones, or in
+// byo-yomi the period's time left and its stones (Japanese: the periods
+// left). Whole seconds, rounded down, so that an engine never believes it
+// has more than it has.
+std::string time_left_command(const char* colour, const TimeSettings& t, const Clock& clock) {
+  const auto whole = [](double seconds) { return std::to_string(static_cast<long>(seconds)); };
+  if (!clock.in_overtime)
+    return std::string("time_left ") + colour + " " + whole(clock.main_left) + " 0";
+  const int stones = t.overtime == Overtime::kJapanese ? clock.periods_left : clock.stones_left;
+  return std::string("time_left ") + colour + " " + whole(clock.period_left) + " " +
+         std::to_string(stones);
+}
 
 // "{game}" in a command line becomes the game's number, so that
 // deterministic engines can be given a different seed for every game.
@@ -94,6 +142,9 @@ class Match {
       out.result = colour == 0 ? "W+F" : "B+F";
       out.reason = (colour == 0 ? "Black " : "White ") + why;
     };
+    const bool clocked = cfg_.main_time > 0 || cfg_.byo_yomi_time > 0;
+    const TimeSettings time = time_settings_of(cfg_);
+    Clock clocks[2] = {start_clock(time), start_clock(time)};
     // Set both engines up; a failure here forfeits the game too.
     for (int c = 0; c < 2; ++c) {
       try {
@@ -107,11 +158,11 @@ class Match {
           if (!engines[c]->send(cmd, cfg_.move_timeout).ok)
             throw gtp::EngineFailure("refused '" + cmd + "'");
         }
-        if (cfg_.main_time > 0 || cfg_.byo_yomi_time > 0)
-          engines[c]->send("time_settings " + std::to_string(cfg_.main_time) + " " +
-                               std::to_string(cfg_.byo_yomi_time) + " " +
-                               std::to_string(cfg_.byo_yomi_stones),
-                           cfg_.move_timeout);
+        if (clocked) {
+          const std::string cmd = time_settings_command(cfg_);
+          if (!engines[c]->send(cmd, cfg_.move_timeout).ok)
+            throw gtp::EngineFailure("refused '" + cmd + "'");
+        }
       } catch (const gtp::EngineFailure& e) {
         forfeit(c, std::string("failed to start: ") + e.what());
         return finish(state, names, out, a_black);
@@ -133,6 +184,13 @@ class Match {
       const int c = state.color_to_move() == go::kBlack ? 0 : 1;
       const char* colour = c == 0 ? "b" : "w";
       gtp::GtpClient::Response r;
+      try {
+        if (clocked)
+          engines[c]->send(time_left_command(colour, time, clocks[c]), cfg_.move_timeout);
+      } catch (const gtp::EngineFailure& e) {
+        forfeit(c, std::string("crashed or hung: ") + e.what());
+        break;
+      }
       const auto t0 = std::chrono::steady_clock::now();
       try {
         r = engines[c]->send(std::string(cleanup ? "kgs-genmove_cleanup " : "genmove ") + colour,
@@ -143,10 +201,19 @@ class Match {
         forfeit(c, std::string("crashed or hung: ") + e.what());
         break;
       }
-      out.seconds[engine_of_colour[c]] +=
+      const double used =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      out.seconds[engine_of_colour[c]] += used;
       if (!r.ok) {
         forfeit(c, "failed genmove: " + r.text);
+        break;
+      }
+      if (clocked && !charge(time, clocks[c], used)) {
+        out.winner = 1 - engine_of_colour[c];
+        out.result = c == 0 ? "W+T" : "B+T";
+        out.reason = std::string(c == 0 ? "Black" : "White") + " lost on time (" +
+                     std::to_string(used) + " s on move " + std::to_string(state.ply() + 1) + ")";
+        out.lost_on_time = true;
         break;
       }
       const std::string answer = lower(r.text);
@@ -415,6 +482,8 @@ int run_match(MatchConfig cfg) {
     throw ConfigError("scorer: only Go games are counted by a scorer");
   if (cfg.a.empty() || cfg.b.empty())
     throw ConfigError("both --black and --white engine command lines are needed");
+  if (cfg.game != "go" && (cfg.main_time > 0 || cfg.byo_yomi_time > 0))
+    throw ConfigError("main-time: the clock is kept for Go (GTP) only; gomoku's is --timeout-turn");
   std::unique_ptr<ResultStore> store;
   if (!cfg.db.empty()) store = std::make_unique<ResultStore>(cfg.db);
   if (!cfg.sgf_dir.empty()) std::filesystem::create_directories(cfg.sgf_dir);
@@ -430,6 +499,7 @@ int run_match(MatchConfig cfg) {
   int played = 0;
   int a_wins[2] = {0, 0}, b_wins[2] = {0, 0}, draws = 0;  // [as black, as white]
   int counted = 0, disagreed = 0;                         // games scored on the board
+  int flag_falls[2] = {0, 0};                             // games lost on time by a, b
   const int first = cfg.first_game - 1;
   for (int g = first; g < first + cfg.games; ++g) {
     const bool a_black = g % 2 == 0;
@@ -440,6 +510,7 @@ int run_match(MatchConfig cfg) {
     if (r.winner < 0) a_points += 0.5, ++draws;
     counted += r.counted;
     disagreed += r.scorer_disagreed;
+    if (r.lost_on_time) ++flag_falls[1 - r.winner];
     std::printf("game %d/%d: a is %s; %s in %d moves (%s), %s wins; a %.1f of %d\n", g + 1,
                 first + cfg.games, a_black ? "Black" : "White", r.result.c_str(), r.moves,
                 r.reason.c_str(), who, a_points, g + 1 - first);
@@ -475,6 +546,8 @@ int run_match(MatchConfig cfg) {
   std::printf("%-8s %8d %10d %10d   %s\n", "b", b_wins[0] + b_wins[1], b_wins[0], b_wins[1],
               cfg.b.c_str());
   std::printf("draws %d\n", draws);
+  if (cfg.main_time > 0 || cfg.byo_yomi_time > 0)
+    std::printf("lost on time: a %d, b %d\n", flag_falls[0], flag_falls[1]);
   if (!cfg.scorer.empty())
     std::printf("scorer: %d of %d counted games scored against Arbor's own count\n", disagreed,
                 counted);
@@ -520,11 +593,17 @@ Command add_match_command(CLI::App& parent) {
   options->add("komi", &cfg->komi, "Komi", -1000.0, 1000.0);
   options->add("move-timeout", &cfg->move_timeout, "Seconds an engine may take for one answer", 0.1,
                86400.0);
-  options->add("main-time", &cfg->main_time, "time_settings main time sent to both (0: none)", 0,
+  options->add("main-time", &cfg->main_time, "Main time, seconds, on both clocks (0: none)", 0,
                1'000'000);
-  options->add("byo-yomi-time", &cfg->byo_yomi_time, "time_settings byo-yomi time", 0, 1'000'000);
-  options->add("byo-yomi-stones", &cfg->byo_yomi_stones, "time_settings byo-yomi stones", 0,
-               1'000'000);
+  options->add("byo-yomi-time", &cfg->byo_yomi_time,
+               "Byo-yomi: seconds a period after the main time (0: none)", 0, 1'000'000);
+  options->add("byo-yomi-stones", &cfg->byo_yomi_stones,
+               "Canadian byo-yomi: stones a period (time_settings)", 0, 1'000'000);
+  options->add("byo-yomi-periods", &cfg->byo_yomi_periods,
+               "Japanese byo-yomi: periods of --byo-yomi-time each (kgs-time_settings byoyomi; "
+               "0: Canadian). The match keeps both clocks, sends time_left before every genmove "
+               "and scores a flag fall as a loss on time",
+               0, 1'000'000);
   options->add("sgf-dir", &cfg->sgf_dir, "Folder for one SGF per game");
   options->add("db", &cfg->db, "SQLite file for the results");
   options->add("scorer", &cfg->scorer,

@@ -43,4 +43,10 @@ struct TimeManagerConfig {
 double move_budget(const TimeSettings& settings, const Clock& clock, int moves_played, int points,
                    const TimeManagerConfig& config = {});
 
+// A search's time limit for a budget of move_budget's: a millisecond when
+// no time is left, since a limit of 0 seconds means no time limit at all
+// (an engine with less than a second of its period left then searched
+// until its playout cap, and lost on time).
+inline double search_seconds_for(double budget) { return budget > 0.001 ? budget : 0.001; }
+
 }  // namespace arbor

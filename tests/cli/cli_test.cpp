@@ -378,6 +378,44 @@ TEST(Cli, MatchAgainstGnuGoIsPlayedScoredAndRecorded) {
   EXPECT_EQ(rows.out, "1|1\n") << rows.err;
 }
 
+// A GTP engine that answers everything at once but thinks 1.3 s over every
+// genmove, whatever its clock says.
+const std::string kSlowEngine =
+    "bash -c 'while read -r cmd rest; do case $cmd in genmove) sleep 1.3; printf \"= "
+    "pass\\n\\n\";; "
+    "quit) printf \"=\\n\\n\"; exit;; name) printf \"= slow\\n\\n\";; *) printf \"=\\n\\n\";; "
+    "esac; done'";
+
+TEST(Cli, MatchKeepsBothClocksAndAFlagFallLosesTheGame) {
+  // No main time, one second a move (Canadian, one stone a period; Japanese,
+  // one period): the slow engine's first genmove is over.
+  for (const std::vector<std::string>& clock :
+       {std::vector<std::string>{"--byo-yomi-time", "1", "--byo-yomi-stones", "1"},
+        std::vector<std::string>{"--byo-yomi-time", "1", "--byo-yomi-periods", "1"}}) {
+    std::vector<std::string> argv = {
+        kArbor,    "match", "--black", kSlowEngine, "--white", kArbor + " gtp --engine random",
+        "--games", "1",     "--size",  "5"};
+    argv.insert(argv.end(), clock.begin(), clock.end());
+    const auto r = run_process(argv);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("W+T in 0 moves (Black lost on time"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("lost on time: a 1, b 0"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, ArborPlaysAWholeGameOnTheClockWithoutLosingOnTime) {
+  // Searches limited by the clock (a playout cap out of reach): 2 s of main time,
+  // then 1 s for every 5 stones, kept by the match from time_left to flag.
+  const std::string arbor = kArbor + " gtp --engine uct --playouts 10000000 --resign-winrate 0";
+  const auto r =
+      run_process({kArbor, "match", "--black", arbor, "--white", arbor, "--games", "1", "--size",
+                   "5", "--main-time", "2", "--byo-yomi-time", "1", "--byo-yomi-stones", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("lost on time: a 0, b 0"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("lost on time ("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scored by area"), std::string::npos) << r.out;  // played to the end
+}
+
 TEST(Cli, MatchGamesCountedOnTheBoardAreDecidedByTheScorerAndCrossChecked) {
   const auto match = [](const std::string& scorer) {
     // Seeded and never resigning: the same game, counted on the board, every time.

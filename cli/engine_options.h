@@ -37,6 +37,14 @@ inline constexpr EngineEntry kEngines[] = {
     {"ismcts", "Stratego: single-observer information-set MCTS", "stratego", false},
 };
 
+// Whether an engine is called `name` (for static checks: with ASan, GCC
+// does not fold a global's address compared with nullptr).
+constexpr bool is_engine(std::string_view name) {
+  for (const EngineEntry& entry : kEngines)
+    if (name == entry.name) return true;
+  return false;
+}
+
 // The entry named `name`, or nullptr.
 constexpr const EngineEntry* find_engine(std::string_view name) {
   for (const EngineEntry& entry : kEngines)

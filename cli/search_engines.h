@@ -185,8 +185,7 @@ struct AlphaGoSearch {
 // The registry of the searching engines: an engine name to its entry.
 template <class... Engines>
 struct SearchEngineRegistry {
-  static_assert(((find_engine(Engines::name) != nullptr) && ...),
-                "every search is an engine of kEngines");
+  static_assert((is_engine(Engines::name) && ...), "every search is an engine of kEngines");
 
   // Builds the search `e` names, for a game like `example`, and returns
   // what `make` returns. Throws ConfigError for an engine that does not

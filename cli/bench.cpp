@@ -212,10 +212,9 @@ struct TimeBenchConfig {
 // Self-play on 9x9, every move's wall time (tree reuse, search, the move
 // chosen) against its budget: under a Canadian clock, or a fixed budget.
 template <class E>
-int time_moves(const TimeBenchConfig& cfg, SearchConfig config, E evaluator) {
+int time_moves(const TimeBenchConfig& cfg, const SearchConfig& config, E evaluator) {
   const bool fixed = cfg.engine.seconds > 0;
   const TimeSettings settings{cfg.main_time, Overtime::kCanadian, cfg.period, cfg.stones, 0, false};
-  config.max_memory = std::size_t{1} << 30;
   Mcts<go::State, E> mcts(config, std::move(evaluator));
   std::vector<double> over;  // used - budget, a move
   double total_budget = 0, total_used = 0;

@@ -1,6 +1,7 @@
 // Flags for one built-in engine, shared by `arbor play` and `arbor duel`.
 #pragma once
 
+#include <iterator>
 #include <string>
 #include <string_view>
 
@@ -20,13 +21,12 @@ struct EngineEntry {
   const char* games;  // the games it plays: their kNames, separated by spaces
   bool uses_nets;     // plays only the board its nets were trained for
 };
-inline constexpr const char* kBoardGames = "go gomoku tictactoe nim";
 inline constexpr EngineEntry kEngines[] = {
     {"uct", "UCT with random rollouts (Stratego: information-set MCTS)",
      "go gomoku tictactoe nim stratego", false},
     {"random", "uniform random moves", "go gomoku tictactoe nim stratego", false},
     {"zero", "Arbor-Zero: PUCT with a policy-value net (--model; 9x9 Go: the shipped net)",
-     kBoardGames, true},
+     "go gomoku tictactoe nim", true},
     {"alphago",
      "AlphaGo-style: PUCT with the SL policy (--model), the value net (--value-model) and "
      "rollouts (--rollout-model) mixed by --lambda (9x9 Go: the shipped nets)",
@@ -37,19 +37,21 @@ inline constexpr EngineEntry kEngines[] = {
     {"ismcts", "Stratego: single-observer information-set MCTS", "stratego", false},
 };
 
-// Whether an engine is called `name` (for static checks: with ASan, GCC
-// does not fold a global's address compared with nullptr).
-constexpr bool is_engine(std::string_view name) {
-  for (const EngineEntry& entry : kEngines)
-    if (name == entry.name) return true;
-  return false;
+// The index in kEngines of the engine called `name`, or -1.
+constexpr int engine_index(std::string_view name) {
+  for (int i = 0; i < static_cast<int>(std::size(kEngines)); ++i)
+    if (name == kEngines[i].name) return i;
+  return -1;
 }
+
+// For static checks: with ASan, GCC does not fold a global's address
+// compared with nullptr, so this asks for the index.
+constexpr bool is_engine(std::string_view name) { return engine_index(name) >= 0; }
 
 // The entry named `name`, or nullptr.
 constexpr const EngineEntry* find_engine(std::string_view name) {
-  for (const EngineEntry& entry : kEngines)
-    if (name == entry.name) return &entry;
-  return nullptr;
+  const int i = engine_index(name);
+  return i < 0 ? nullptr : &kEngines[i];
 }
 
 // Whether `entry` plays the game called `game` (a kName).

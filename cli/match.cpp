@@ -70,6 +70,9 @@ struct GameResult {
   bool scorer_disagreed = false;  // the scorer's winner is not Arbor's count's
 };
 
+// Whether the match keeps a clock.
+bool has_clock(const MatchConfig& cfg) { return cfg.main_time > 0 || cfg.byo_yomi_time > 0; }
+
 // The match's clock as the time manager's settings.
 TimeSettings time_settings_of(const MatchConfig& cfg) {
   TimeSettings t;
@@ -88,14 +91,13 @@ TimeSettings time_settings_of(const MatchConfig& cfg) {
   return t;
 }
 
-std::string time_settings_command(const MatchConfig& cfg) {
-  const std::string main = std::to_string(cfg.main_time),
-                    period = std::to_string(cfg.byo_yomi_time);
-  if (cfg.byo_yomi_periods > 0)
-    return "kgs-time_settings byoyomi " + main + " " + period + " " +
-           std::to_string(cfg.byo_yomi_periods);
-  return "time_settings " + main + " " + period + " " +
-         std::to_string(cfg.byo_yomi_time == 0 ? 0 : std::max(cfg.byo_yomi_stones, 1));
+// The clock as GTP sends it (whole seconds, as the match's flags are).
+std::string time_settings_command(const TimeSettings& t) {
+  const auto whole = [](double seconds) { return std::to_string(static_cast<long>(seconds)); };
+  const std::string main = whole(t.main_time), period = whole(t.period_time);
+  if (t.overtime == Overtime::kJapanese)
+    return "kgs-time_settings byoyomi " + main + " " + period + " " + std::to_string(t.periods);
+  return "time_settings " + main + " " + period + " " + std::to_string(t.period_stones);
 }
 
 // GTP's time_left for the mover: the main time left and 0 stones, or in
@@ -142,7 +144,7 @@ class Match {
       out.result = colour == 0 ? "W+F" : "B+F";
       out.reason = (colour == 0 ? "Black " : "White ") + why;
     };
-    const bool clocked = cfg_.main_time > 0 || cfg_.byo_yomi_time > 0;
+    const bool clocked = has_clock(cfg_);
     const TimeSettings time = time_settings_of(cfg_);
     Clock clocks[2] = {start_clock(time), start_clock(time)};
     // Set both engines up; a failure here forfeits the game too.
@@ -159,7 +161,7 @@ class Match {
             throw gtp::EngineFailure("refused '" + cmd + "'");
         }
         if (clocked) {
-          const std::string cmd = time_settings_command(cfg_);
+          const std::string cmd = time_settings_command(time);
           if (!engines[c]->send(cmd, cfg_.move_timeout).ok)
             throw gtp::EngineFailure("refused '" + cmd + "'");
         }
@@ -482,7 +484,7 @@ int run_match(MatchConfig cfg) {
     throw ConfigError("scorer: only Go games are counted by a scorer");
   if (cfg.a.empty() || cfg.b.empty())
     throw ConfigError("both --black and --white engine command lines are needed");
-  if (cfg.game != "go" && (cfg.main_time > 0 || cfg.byo_yomi_time > 0))
+  if (cfg.game != "go" && has_clock(cfg))
     throw ConfigError("main-time: the clock is kept for Go (GTP) only; gomoku's is --timeout-turn");
   std::unique_ptr<ResultStore> store;
   if (!cfg.db.empty()) store = std::make_unique<ResultStore>(cfg.db);
@@ -546,8 +548,7 @@ int run_match(MatchConfig cfg) {
   std::printf("%-8s %8d %10d %10d   %s\n", "b", b_wins[0] + b_wins[1], b_wins[0], b_wins[1],
               cfg.b.c_str());
   std::printf("draws %d\n", draws);
-  if (cfg.main_time > 0 || cfg.byo_yomi_time > 0)
-    std::printf("lost on time: a %d, b %d\n", flag_falls[0], flag_falls[1]);
+  if (has_clock(cfg)) std::printf("lost on time: a %d, b %d\n", flag_falls[0], flag_falls[1]);
   if (!cfg.scorer.empty())
     std::printf("scorer: %d of %d counted games scored against Arbor's own count\n", disagreed,
                 counted);

@@ -205,15 +205,13 @@ void Database::close_if_damaged() {
   if (rc != SQLITE_OK) {
     first = err != nullptr ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
-    if (rc != SQLITE_CORRUPT && rc != SQLITE_NOTADB) {  // e.g. locked: not known to be damaged
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw StoreError(path_ + ": cannot read the database: " + first);
-    }
   }
-  if (first == "ok") return;
+  if (rc == SQLITE_OK && first == "ok") return;
+  // Another failure (e.g. locked) does not mean the file is damaged.
+  const bool damaged = rc == SQLITE_OK || rc == SQLITE_CORRUPT || rc == SQLITE_NOTADB;
   sqlite3_close(db_);
   db_ = nullptr;
+  if (!damaged) throw StoreError(path_ + ": cannot read the database: " + first);
   throw StoreError(path_ + ": the database is damaged (SQLite's quick check: " + first +
                    "); nothing was written to it: restore it from a copy, or salvage what it "
                    "holds with the sqlite3 shell's .recover");

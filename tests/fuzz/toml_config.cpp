@@ -6,6 +6,7 @@
 // configuration.
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "cli/engine_options.h"

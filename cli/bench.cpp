@@ -216,25 +216,33 @@ int time_moves(const TimeBenchConfig& cfg, const SearchConfig& config, E evaluat
   const bool fixed = cfg.engine.seconds > 0;
   const TimeSettings settings{cfg.main_time, Overtime::kCanadian, cfg.period, cfg.stones, 0, false};
   Mcts<go::State, E> mcts(config, std::move(evaluator));
-  std::vector<double> over;  // used - budget, a move
+  std::vector<double> over;    // used - budget, a move
+  std::vector<double> follow;  // the tree's advance to the new position, a move
   double total_budget = 0, total_used = 0;
   int games = 0, lost_on_time = 0;
   while (static_cast<int>(over.size()) < cfg.moves) {
     go::State state(9);
     Clock clocks[2] = {start_clock(settings), start_clock(settings)};
     mcts.set_root(state);
+    Action last = kNoAction;  // played, not yet followed by the tree
     ++games;
     while (!state.is_terminal() && static_cast<int>(over.size()) < cfg.moves) {
       Clock& clock = clocks[state.to_move()];
       const double budget =
           fixed ? cfg.engine.seconds : move_budget(settings, clock, state.ply(), 81);
+      // As under GTP, the move's time runs from the request: the tree
+      // follows the last move first, on the move's budget.
       const auto t0 = std::chrono::steady_clock::now();
+      if (last != kNoAction) mcts.advance(last);
+      const double followed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (last != kNoAction) follow.push_back(followed);
       SearchLimits limits;
-      limits.seconds = search_seconds_for(budget);
+      limits.seconds = search_seconds_for(budget - followed);
       const Action a = mcts.search(limits).best_action();
-      mcts.advance(a);
       const double used =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      last = a;
       over.push_back(used - budget);
       total_budget += budget;
       total_used += used;
@@ -258,6 +266,10 @@ int time_moves(const TimeBenchConfig& cfg, const SearchConfig& config, E evaluat
       "moves more than 50 ms over\n",
       1000 * over[over.size() / 2], 1000 * over[over.size() * 99 / 100], 1000 * over.back(),
       static_cast<long>(over_50ms));
+  std::sort(follow.begin(), follow.end());
+  if (!follow.empty())
+    std::printf("tree reuse (part of each move): median %.2f ms, largest %.2f ms\n",
+                1000 * follow[follow.size() / 2], 1000 * follow.back());
   if (!fixed) std::printf("lost on time: %d\n", lost_on_time);
   return 0;
 }

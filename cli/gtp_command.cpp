@@ -1,6 +1,7 @@
 // `arbor gtp`: the GTP engine, with UCT (rollouts), Arbor-Zero (PUCT with a
 // net) or AlphaGo-style search (two nets and a rollout policy) choosing the
 // moves.
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -45,6 +46,9 @@ class SearchGoPlayer final : public gtp::GoPlayer {
   go::Point genmove(
       const go::State& position, go::Color color, const gtp::ThinkLimits& limits, bool* resign,
       const std::function<bool(const std::vector<gtp::MoveInfo>&)>* analysis) override {
+    // The budget is the whole command's: following the tree to the new
+    // position (freeing what the moves since cut off) is charged to it.
+    const auto received = std::chrono::steady_clock::now();
     go::State state = position;
     state.set_to_move(color);
     // Asked to move after two passes, the game goes on (cleanup). After one
@@ -56,10 +60,13 @@ class SearchGoPlayer final : public gtp::GoPlayer {
     SearchLimits move;
     move.stop_when_proven = !limits.until_stopped;
     move.playouts = cfg_.engine.playouts;
-    move.seconds = cfg_.engine.seconds;
+    double budget = cfg_.engine.seconds;  // 0: no time limit
     if (!limits.time.unlimited)
+      budget = move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size());
+    if (budget > 0 || !limits.time.unlimited)
       move.seconds = search_seconds_for(
-          move_budget(limits.time, limits.clock, state.ply(), state.size() * state.size()));
+          budget -
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - received).count());
     const SearchSummary& s =
         analysis == nullptr
             ? search_.search(move)

@@ -13,8 +13,10 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -697,42 +699,71 @@ class Mcts {
   // Copies the subtree under `child` (breadth first) to the free end of the
   // arena, then moves it to the front. Needs free room for the subtree;
   // without it the tree is dropped.
+  // The subtree under `child` slides down to the front of the arena, in
+  // place and in its order. A block of children is always allocated after
+  // its parent is (at expansion, or by an earlier compaction, which keeps
+  // the order), so one upward pass sees every node's parent before the
+  // node: it marks the subtree and moves each kept node to the next free
+  // slot below; a second pass points the parents at their children's new
+  // places (a kept node's rank among the kept). Only the kept nodes are
+  // touched, and no fresh memory.
   bool compact_into_root(std::uint32_t child) {
-    const std::uint32_t start = arena_.allocate(1);
-    if (start == NodeArena::kFull) return false;
-    copy_node(arena_[start], arena_[child]);
-    for (std::uint32_t next = start; next < arena_.used(); ++next) {
-      Node& n = arena_[next];
-      if (n.expand_state.load() != Node::kExpanded) {
-        n.expand_state.store(Node::kLeaf);
-        n.num_children = 0;
-        continue;
+    const std::uint32_t span = arena_.used() - child;
+    const std::size_t words = (span + 63) / 64;
+    kept_.assign(words, 0);
+    kept_[0] = 1;
+    std::uint32_t count = 0;
+    for (std::size_t w = 0; w < words; ++w) {
+      // Children lie above their parent, so bits set while this word is
+      // walked are always above the one being handled.
+      for (std::uint64_t done = 0, bits; (bits = kept_[w] & ~done) != 0;) {
+        const std::uint64_t low = bits & (~bits + 1);
+        done |= low;
+        const std::uint32_t k = static_cast<std::uint32_t>(w * 64) + std::countr_zero(low);
+        Node& from = arena_[child + k];
+        Node& to = arena_[count++];
+        if (&to != &from) copy_node(to, from);
+        if (to.expand_state.load(std::memory_order_relaxed) != Node::kExpanded) {
+          to.expand_state.store(Node::kLeaf, std::memory_order_relaxed);
+          to.num_children = 0;
+          continue;
+        }
+        if (to.num_children == 0) continue;
+        ARBOR_DCHECK_GT(to.first_child, child + k);
+        for (std::uint32_t c = to.first_child - child, e = c + to.num_children; c < e; ++c)
+          kept_[c / 64] |= std::uint64_t{1} << (c % 64);
       }
-      const std::uint32_t block = arena_.allocate(n.num_children);
-      if (block == NodeArena::kFull) return false;
-      for (std::uint32_t i = 0; i < n.num_children; ++i)
-        copy_node(arena_[block + i], arena_[n.first_child + i]);
-      n.first_child = block;
     }
-    const std::uint32_t count = arena_.used() - start;
+    rank_.resize(words);
+    for (std::uint32_t w = 0, below = 0; w < words; ++w) {
+      rank_[w] = below;
+      below += static_cast<std::uint32_t>(std::popcount(kept_[w]));
+    }
     for (std::uint32_t i = 0; i < count; ++i) {
-      copy_node(arena_[i], arena_[start + i]);  // forward copy: the target lies below
-      arena_[i].first_child -= arena_[i].num_children ? start : 0;
+      Node& n = arena_[i];
+      if (n.num_children == 0) continue;
+      const std::uint32_t k = n.first_child - child;
+      n.first_child = rank_[k / 64] + static_cast<std::uint32_t>(std::popcount(
+                                          kept_[k / 64] & ((std::uint64_t{1} << (k % 64)) - 1)));
     }
     arena_.truncate(count);
     root_ = 0;
     return true;
   }
 
+  // Compaction runs between searches, on one thread: relaxed order is
+  // enough, and a sequentially consistent store (a locked exchange on x86)
+  // a field made advance() cost tens of milliseconds on a big tree.
   static void copy_node(Node& to, const Node& from) {
-    to.stats.store(from.stats.load());
+    constexpr auto relaxed = std::memory_order_relaxed;
+    to.stats.store(from.stats.load(relaxed), relaxed);
     to.prior = from.prior;
     to.first_child = from.first_child;
     to.action = from.action;
     to.num_children = from.num_children;
-    to.virtual_loss.store(0);
-    to.expand_state.store(from.expand_state.load());
-    to.proven.store(from.proven.load());
+    to.virtual_loss.store(0, relaxed);
+    to.expand_state.store(from.expand_state.load(relaxed), relaxed);
+    to.proven.store(from.proven.load(relaxed), relaxed);
   }
 
   void report_full() {
@@ -746,6 +777,10 @@ class Mcts {
   SearchConfig config_;
   E evaluator_;
   NodeArena arena_;
+  // Compaction's scratch, kept between moves: a bit for each node above the
+  // new root (kept or not), and the kept nodes below each 64-bit word.
+  std::vector<std::uint64_t> kept_;
+  std::vector<std::uint32_t> rank_;
   Rng rng_;
   S root_state_{};
   std::uint32_t root_ = NodeArena::kFull;

@@ -1,6 +1,7 @@
 add_library(arbor_rl STATIC space.cpp envs/toy_text.cpp envs/classic_control.cpp
   agents/bandits.cpp agents/tabular.cpp agents/linear.cpp agents/deep.cpp agents/replay.cpp agents/dqn.cpp agents/policy_gradient.cpp agents/ddpg.cpp
-  checkpoint.cpp experiments.cpp deep_experiments.cpp)
+  agents/equilibrium.cpp envs/matrix_games.cpp envs/kuhn_poker.cpp game_tree.cpp
+  checkpoint.cpp experiments.cpp deep_experiments.cpp multi_agent_experiments.cpp)
 target_link_libraries(arbor_rl PUBLIC arbor_core arbor_nn)
 # The environments reproduce Gymnasium's float64 arithmetic step for step:
 # no fused multiply-adds, which would round differently from NumPy.

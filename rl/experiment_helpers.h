@@ -52,5 +52,7 @@ inline int runs_or(const ExperimentConfig& c, int published) {
 
 // The deep-RL experiments (rl/deep_experiments.cpp).
 std::vector<Experiment> deep_experiments();
+// The multi-agent experiments (rl/multi_agent_experiments.cpp).
+std::vector<Experiment> multi_agent_experiments();
 
 }  // namespace arbor::rl

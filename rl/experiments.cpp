@@ -342,6 +342,7 @@ const std::vector<Experiment>& experiments() {
   static const std::vector<Experiment> with_deep = [] {
     std::vector<Experiment> v = all;
     for (Experiment& e : deep_experiments()) v.push_back(std::move(e));
+    for (Experiment& e : multi_agent_experiments()) v.push_back(std::move(e));
     return v;
   }();
   return with_deep;

@@ -1,7 +1,10 @@
 // The root: tree reuse, Dirichlet noise, temperature, search information.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <tuple>
+#include <vector>
 
 #include "engine/mcts.h"
 #include "games/go/state.h"
@@ -48,6 +51,50 @@ TEST(Root, AdvanceKeepsTheChosenSubtree) {
   mcts.set_root(t);
   EXPECT_FALSE(mcts.advance(*t.parse_action("A1")));
   EXPECT_EQ(mcts.root().visits(), 0);
+}
+
+// A subtree written out depth first: every node's action, visits, value
+// sum, prior, proof and number of children; what tree reuse must keep.
+using NodeRecord = std::tuple<int, int, float, float, int, int>;
+void record(const NodeArena& arena, std::uint32_t index, std::vector<NodeRecord>& out) {
+  const Node& n = arena[index];
+  const int children = n.expanded() ? n.num_children : 0;
+  out.emplace_back(n.action, n.visits(), n.value_sum(), n.prior, n.proven.load(), children);
+  for (int i = 0; i < children; ++i)
+    record(arena, n.first_child + static_cast<std::uint32_t>(i), out);
+}
+
+TEST(Root, AdvanceKeepsEveryNodeOfTheSubtreeAndNothingElseOverManyMoves) {
+  SearchConfig config;
+  config.seed = 5;
+  config.threads = 2;
+  config.expand_visits = 0;  // a deep tree, children of children everywhere
+  Mcts<go::State, RolloutEvaluator> mcts(config, RolloutEvaluator{});
+  go::State s(7);
+  mcts.set_root(s);
+  for (int move = 0; move < 6; ++move) {
+    mcts.search(3000);
+    const auto& arena = mcts.arena();
+    const Node& root = mcts.root();
+    // The second most visited child, so that kept and dropped nodes interleave.
+    std::uint32_t pick = root.first_child;
+    std::vector<std::pair<int, std::uint32_t>> by_visits;
+    for (std::uint32_t i = 0; i < root.num_children; ++i)
+      by_visits.emplace_back(arena[root.first_child + i].visits(), root.first_child + i);
+    std::sort(by_visits.rbegin(), by_visits.rend());
+    pick = by_visits.at(by_visits.size() > 1 ? 1 : 0).second;
+    std::vector<NodeRecord> want;
+    record(arena, pick, want);
+    const Action action = arena[pick].action;
+    ASSERT_TRUE(mcts.advance(action));
+    s.apply(action);
+    ASSERT_EQ(mcts.root_state().hash(), s.hash());
+    std::vector<NodeRecord> got;
+    record(mcts.arena(), 0, got);
+    ASSERT_EQ(got, want) << "move " << move;
+    // Only the subtree is left (its unexpanded leaves count once each).
+    EXPECT_EQ(mcts.arena().used(), want.size()) << "move " << move;
+  }
 }
 
 TEST(Root, DirichletNoiseChangesPriorsButKeepsThemADistribution) {

@@ -7,6 +7,9 @@
 #include <cstdio>
 
 #include "rl/agents/equilibrium.h"
+#include "rl/agents/independent_q.h"
+#include "rl/agents/tabular.h"
+#include "rl/envs/corridor_swap.h"
 #include "rl/envs/kuhn_poker.h"
 #include "rl/envs/matrix_games.h"
 #include "rl/experiment_helpers.h"
@@ -104,6 +107,74 @@ ExperimentReport kuhn_poker(const ExperimentConfig&) {
   return r;
 }
 
+ExperimentReport coop_corridor(const ExperimentConfig& config) {
+  const int runs = runs_or(config, 20);
+  CorridorSwap task(50);
+  CorridorSwapJoint joint(task);
+  const double optimum =
+      value_iteration(joint, 1.0).v[static_cast<std::size_t>(task.start_state())];
+  ControlConfig cc;
+  cc.alpha = 0.5;
+  cc.epsilon = 0.1;
+  cc.gamma = 1.0;
+  cc.episodes = 400;
+  cc.max_steps = task.max_steps();
+  ExperimentReport r;
+  r.summary =
+      "Two agents swap the ends of a corridor with one bay (one must step aside): independent\n"
+      "Q-learners, each on its own table (Tan 1993; Claus & Boutilier 1998), against a "
+      "joint-action learner (Q-learning on the joint actions), " +
+      std::to_string(runs) + " seeds of " + std::to_string(cc.episodes) +
+      " episodes, alpha 0.5, epsilon 0.1.\nTruth: the optimum by value iteration on the joint "
+      "MDP (" +
+      std::to_string(static_cast<int>(-optimum)) + " steps).";
+  r.chart = {"Corridor swap: online return per episode", "episode", "return", {}, 0, 0, 720, 420};
+  std::vector<double> jal_curve(static_cast<std::size_t>(cc.episodes), 0.0), iql_curve = jal_curve;
+  int jal_optimal = 0, iql_optimal = 0;
+  double jal_mean = 0, iql_mean = 0;
+  constexpr int kA = CorridorSwap::kMoves;
+  for (int run = 0; run < runs; ++run) {
+    Rng rng(config.seed * 1000 + static_cast<std::uint64_t>(run));
+    const ControlResult jal = td_control(joint, TdControl::kQLearning, cc, rng);
+    const IndependentQResult iql = independent_q_learning(task, cc, rng);
+    for (int e = 0; e < cc.episodes; ++e) {
+      jal_curve[static_cast<std::size_t>(e)] += jal.returns[static_cast<std::size_t>(e)] / runs;
+      iql_curve[static_cast<std::size_t>(e)] += iql.returns[static_cast<std::size_t>(e)] / runs;
+    }
+    const double jal_greedy = play_episode(task, [&](int agent, std::int64_t obs) {
+      const int ja = greedy(jal.q, static_cast<int>(obs), kA * kA);
+      return static_cast<std::int64_t>(agent == 0 ? ja / kA : ja % kA);
+    });
+    const double iql_greedy = play_episode(task, [&](int agent, std::int64_t obs) {
+      return static_cast<std::int64_t>(
+          greedy(iql.q[static_cast<std::size_t>(agent)], static_cast<int>(obs), kA));
+    });
+    jal_optimal += jal_greedy == optimum;
+    iql_optimal += iql_greedy == optimum;
+    jal_mean += jal_greedy / runs;
+    iql_mean += iql_greedy / runs;
+  }
+  r.chart.series.push_back(
+      {"joint-action learner", steps_axis(jal_curve.size()), jal_curve, {}, {}, false});
+  r.chart.series.push_back(
+      {"independent learners", steps_axis(iql_curve.size()), iql_curve, {}, {}, false});
+  r.chart.series.push_back(
+      {"optimum", {1.0, static_cast<double>(cc.episodes)}, {optimum, optimum}, {}, {}, false});
+  r.checks = {
+      {"optimal return (value iteration; 6 steps by hand)", optimum, -6, -6},
+      {"joint-action learner: share of seeds greedy at the optimum",
+       static_cast<double>(jal_optimal) / runs, 0.9, 1.0},
+      {"independent learners: share of seeds greedy at the optimum (reported)",
+       static_cast<double>(iql_optimal) / runs, -1e9, 1e9},
+      {"joint-action learner: greedy return, mean (reported)", jal_mean, -1e9, 1e9},
+      {"independent learners: greedy return, mean (reported)", iql_mean, -1e9, 1e9},
+      {"episodes 301-400 online return, joint (reported)", mean_of(jal_curve, 300, 400), -1e9, 1e9},
+      {"episodes 301-400 online return, independent (reported)", mean_of(iql_curve, 300, 400), -1e9,
+       1e9}};
+  curves_to_csv(r, "episode");
+  return r;
+}
+
 }  // namespace
 
 std::vector<Experiment> multi_agent_experiments() {
@@ -112,7 +183,10 @@ std::vector<Experiment> multi_agent_experiments() {
        "Fictitious play and regret-matching self-play on matrix games, exact NashConv",
        matrix_games},
       {"kuhn-poker", "CFR and extensive-form fictitious play on Kuhn poker, exact exploitability",
-       kuhn_poker}};
+       kuhn_poker},
+      {"coop-corridor",
+       "Independent Q-learners against a joint-action learner on a two-agent corridor swap",
+       coop_corridor}};
 }
 
 }  // namespace arbor::rl

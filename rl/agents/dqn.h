@@ -55,6 +55,11 @@ class Dqn {
   const nn::Mlp<float>& q_net() const { return q_; }
   long steps() const { return steps_; }
 
+  // Federated averaging: the Q-net takes these weights (an average of the
+  // clients'); the target net follows at its next copy, the optimizer's
+  // moments and the replay stay this client's.
+  void set_q_weights(const nn::Mlp<float>& q) { q_.copy_weights_from(q); }
+
   Checkpoint checkpoint() const;
   // Throws CheckpointError if it is for another architecture.
   void restore(const Checkpoint& c);

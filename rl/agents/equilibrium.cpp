@@ -37,6 +37,11 @@ std::vector<double> col_values(const MatrixGame& g, const std::vector<double>& x
   return v;
 }
 
+// Whether the curve records iteration t.
+bool due(int t, int iterations, int record_every) {
+  return t % record_every == 0 || t == iterations;
+}
+
 int argmax(const std::vector<double>& v) {
   return static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
 }
@@ -57,10 +62,8 @@ MatrixSolution fictitious_play(const MatrixGame& g, int iterations, int record_e
       row_counts[static_cast<std::size_t>(r)] += 1;
       col_counts[static_cast<std::size_t>(c)] += 1;
     }
-    if (t % record_every == 0 || t == iterations) {
-      out.curve.iterations.push_back(t);
-      out.curve.nash_conv.push_back(nash_conv(g, normalized(row_counts), normalized(col_counts)));
-    }
+    if (due(t, iterations, record_every))
+      out.curve.add(t, nash_conv(g, normalized(row_counts), normalized(col_counts)));
   }
   out.row = normalized(row_counts);
   out.col = normalized(col_counts);
@@ -101,10 +104,8 @@ MatrixSolution regret_matching(const MatrixGame& g, int iterations, int record_e
       col_regret[j] += cv[j] - col_value;
       col_sum[j] += y[j];
     }
-    if (t % record_every == 0 || t == iterations) {
-      out.curve.iterations.push_back(t);
-      out.curve.nash_conv.push_back(nash_conv(g, normalized(row_sum), normalized(col_sum)));
-    }
+    if (due(t, iterations, record_every))
+      out.curve.add(t, nash_conv(g, normalized(row_sum), normalized(col_sum)));
   }
   out.row = normalized(row_sum);
   out.col = normalized(col_sum);
@@ -183,10 +184,7 @@ TreeSolution cfr(const GameTree& tree, int iterations, int record_every, bool al
       match_regrets();
       walk(tree.root(), {1.0, 1.0, 1.0});
     }
-    if (t % record_every == 0 || t == iterations) {
-      out.curve.iterations.push_back(t);
-      out.curve.nash_conv.push_back(tree.nash_conv(average()));
-    }
+    if (due(t, iterations, record_every)) out.curve.add(t, tree.nash_conv(average()));
   }
   out.average = average();
   return out;
@@ -235,10 +233,7 @@ TreeSolution extensive_fictitious_play(const GameTree& tree, int iterations, int
       }
       sigma = std::move(next);
     }
-    if (t % record_every == 0 || t == iterations) {
-      out.curve.iterations.push_back(t);
-      out.curve.nash_conv.push_back(tree.nash_conv(sigma));
-    }
+    if (due(t, iterations, record_every)) out.curve.add(t, tree.nash_conv(sigma));
   }
   out.average = sigma;
   return out;

@@ -22,6 +22,10 @@ namespace arbor::rl {
 struct EquilibriumCurve {
   std::vector<int> iterations;
   std::vector<double> nash_conv;
+  void add(int iteration, double value) {
+    iterations.push_back(iteration);
+    nash_conv.push_back(value);
+  }
 };
 
 struct MatrixSolution {

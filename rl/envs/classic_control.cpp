@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "rl/random.h"
 
@@ -12,9 +13,17 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-CartPole::CartPole()
+CartPole::CartPole() : CartPole(Physics{}) {}
+
+CartPole::CartPole(Physics physics)
     : obs_({4}, {-2 * kXLimit, -kInf, -2 * kThetaLimit, -kInf},
-           {2 * kXLimit, kInf, 2 * kThetaLimit, kInf}, DType::kFloat64) {}
+           {2 * kXLimit, kInf, 2 * kThetaLimit, kInf}, DType::kFloat64),
+      physics_(physics),
+      total_mass_(physics.mass_cart + physics.mass_pole),
+      pole_mass_length_(physics.mass_pole * physics.length) {
+  if (!(physics.mass_cart > 0 && physics.mass_pole > 0 && physics.length > 0))
+    throw std::invalid_argument("CartPole: masses and length must be positive");
+}
 
 std::pair<std::vector<double>, Info> CartPole::reset(std::optional<std::uint64_t> seed) {
   if (seed) rng_.reseed(*seed);
@@ -36,10 +45,11 @@ StepResult<std::vector<double>> CartPole::step(const std::int64_t& action) {
   const double c = std::cos(theta), s = std::sin(theta);
   // Grouped as Gymnasium writes it (x**2 is one rounding), so every step
   // rounds the same way.
-  const double temp = (force + kPoleMassLength * (theta_dot * theta_dot) * s) / kTotalMass;
+  const double temp = (force + pole_mass_length_ * (theta_dot * theta_dot) * s) / total_mass_;
   const double theta_acc =
-      (kGravity * s - c * temp) / (kLength * (4.0 / 3.0 - kMassPole * (c * c) / kTotalMass));
-  const double x_acc = temp - kPoleMassLength * theta_acc * c / kTotalMass;
+      (kGravity * s - c * temp) /
+      (physics_.length * (4.0 / 3.0 - physics_.mass_pole * (c * c) / total_mass_));
+  const double x_acc = temp - pole_mass_length_ * theta_acc * c / total_mass_;
   x = x + kTau * x_dot;
   x_dot = x_dot + kTau * x_acc;
   theta = theta + kTau * theta_dot;

@@ -19,7 +19,16 @@ class CartPole : public Env<Box, Discrete> {
   static constexpr double kPoleMassLength = kMassPole * kLength, kForce = 10.0, kTau = 0.02;
   static constexpr double kThetaLimit = 12 * 2 * 3.14159265358979323846 / 360, kXLimit = 2.4;
 
+  // The pole and cart (Gymnasium's by default); federated clients each get
+  // a slightly different one.
+  struct Physics {
+    double mass_cart = kMassCart;
+    double mass_pole = kMassPole;
+    double length = kLength;  // half the pole
+  };
   CartPole();
+  explicit CartPole(Physics physics);
+  const Physics& physics() const { return physics_; }
   std::pair<std::vector<double>, Info> reset(
       std::optional<std::uint64_t> seed = std::nullopt) override;
   StepResult<std::vector<double>> step(const std::int64_t& action) override;
@@ -33,6 +42,8 @@ class CartPole : public Env<Box, Discrete> {
  private:
   Box obs_;
   Discrete act_{2};
+  Physics physics_;
+  double total_mass_, pole_mass_length_;
   std::array<double, 4> s_{};
   Rng rng_{0};
   EpisodeGuard guard_;
@@ -86,7 +97,9 @@ class Pendulum : public Env<Box, Box> {
   EpisodeGuard guard_;
 };
 
-inline TimeLimit<CartPole> make_cartpole() { return TimeLimit<CartPole>(CartPole(), 500); }
+inline TimeLimit<CartPole> make_cartpole(CartPole::Physics physics = {}) {
+  return TimeLimit<CartPole>(CartPole(physics), 500);
+}
 inline TimeLimit<MountainCar> make_mountain_car() {
   return TimeLimit<MountainCar>(MountainCar(), 200);
 }

@@ -8,9 +8,14 @@
 #include <map>
 #include <stdexcept>
 
+#include "games/tictactoe.h"
 #include "rl/agents/equilibrium.h"
+#include "rl/agents/independent_q.h"
+#include "rl/board_game_env.h"
+#include "rl/envs/corridor_swap.h"
 #include "rl/envs/kuhn_poker.h"
 #include "rl/envs/matrix_games.h"
+#include "rl/experiments.h"
 
 namespace arbor::rl {
 namespace {
@@ -225,6 +230,107 @@ TEST(KuhnPoker, TheEnvironmentPaysWhatTheTreeSaysAndShowsEachPlayerOnlyItsCard) 
   env.reset(1);
   EXPECT_THROW(env.step(2), SpaceError);
   EXPECT_THROW(kuhn_payoff(0, 1, "pb"), std::invalid_argument);
+}
+
+// Moves: 0 stay, 1 up, 2 right, 3 down, 4 left. Cells are numbered row by
+// row over the open squares: the bay is 0, the corridor 1..5.
+TEST(CorridorSwap, MovesFollowTheRulesOfTheCorridorAndTheBay) {
+  CorridorSwap env(50);
+  ASSERT_EQ(env.num_cells(), 6);
+  const auto at = [&](int c0, int c1) { return c0 * 6 + c1; };
+  EXPECT_EQ(env.start_state(), at(1, 5));
+  EXPECT_EQ(env.next_state(at(1, 5), 2, 4), at(2, 4));  // both step in
+  EXPECT_EQ(env.next_state(at(1, 5), 1, 3), at(1, 5));  // into the walls
+  EXPECT_EQ(env.next_state(at(2, 4), 2, 4), at(2, 4));  // both bound for cell 3
+  EXPECT_EQ(env.next_state(at(2, 3), 2, 4), at(2, 3));  // through each other
+  EXPECT_EQ(env.next_state(at(2, 3), 2, 0), at(2, 3));  // into one that stays
+  EXPECT_EQ(env.next_state(at(2, 3), 2, 2), at(3, 4));  // a chain moves together
+  EXPECT_EQ(env.next_state(at(2, 3), 0, 1), at(2, 0));  // agent 1 into the bay
+  EXPECT_TRUE(env.is_goal(at(5, 1)));
+}
+
+TEST(CorridorSwap, TheOptimumIsSixStepsByHandAndByValueIteration) {
+  CorridorSwap env(50);
+  // Six is a lower bound (each agent needs four steps along the corridor,
+  // and one of them two more into the bay and out); this plays it.
+  env.reset(1);
+  const std::vector<std::vector<std::int64_t>> plan = {{2, 4}, {0, 4}, {2, 1},
+                                                       {2, 3}, {2, 4}, {0, 4}};
+  double ret = 0;
+  for (std::size_t t = 0; t < plan.size(); ++t) {
+    const auto s = env.step(plan[t]);
+    ret += s.rewards[0];
+    EXPECT_EQ(s.rewards[0], s.rewards[1]);  // one shared reward
+    EXPECT_EQ(static_cast<bool>(s.terminations[0]), t + 1 == plan.size()) << t;
+  }
+  EXPECT_EQ(ret, -6);
+  EXPECT_THROW(env.step({0, 0}), std::logic_error);
+  CorridorSwapJoint joint(env);
+  EXPECT_NEAR(value_iteration(joint, 1.0).v[static_cast<std::size_t>(env.start_state())], -6.0,
+              1e-12);
+}
+
+TEST(CorridorSwap, StandingStillIsTruncatedAndBadActionsAreRefused) {
+  CorridorSwap env(5);
+  env.reset(1);
+  EXPECT_THROW(env.step({0}), SpaceError);
+  EXPECT_THROW(env.step({0, 5}), SpaceError);
+  ParallelStep<std::int64_t> s;
+  for (int t = 0; t < 5; ++t) s = env.step({0, 0});
+  EXPECT_TRUE(s.truncations[0] && s.truncations[1]);
+  EXPECT_FALSE(s.terminations[0]);
+}
+
+TEST(CorridorSwap, TheJointActionLearnerFindsTheOptimumAndTheReportSaysHowTheIndependentOnesDo) {
+  const Experiment* e = find_experiment("coop-corridor");
+  ASSERT_NE(e, nullptr);
+  ExperimentConfig config;
+  config.runs = 5;
+  const ExperimentReport r = e->run(config);
+  ASSERT_GE(r.checks.size(), 3u);
+  EXPECT_TRUE(r.checks[0].passed()) << r.checks[0].value;  // the optimum, -6
+  EXPECT_GE(r.checks[1].value, 0.8) << "joint-action learner at the optimum";
+  EXPECT_GE(r.checks[2].value, 0.0);
+}
+
+TEST(BoardGameEnv, TicTacToeIsATurnBasedEnvironmentWithEachSidesOwnView) {
+  BoardGameEnv<tictactoe::State> env{tictactoe::State()};
+  env.reset();
+  EXPECT_EQ(env.agent_selection(), 0);
+  env.step(4);  // X takes the centre
+  // O's view (planes: its own stones, the opponent's, X-to-move): only the
+  // opponent's centre stone is set.
+  std::vector<double> want(27, 0.0);
+  want[9 + 4] = 1;
+  EXPECT_EQ(env.observe(1), want);
+  EXPECT_EQ(env.agent_selection(), 1);
+  EXPECT_THROW(env.step(4), SpaceError);  // occupied: refused, nothing changes
+  EXPECT_EQ(env.action_mask()[4], 0);
+  EXPECT_EQ(env.action_mask()[0], 1);
+  // X: 4, 0, 8 against O: 1, 2 wins on the diagonal 0-4-8.
+  for (int a : {1, 0, 2, 8}) env.step(a);
+  EXPECT_TRUE(env.terminated());
+  EXPECT_EQ(env.cumulative_rewards(), (std::vector<double>{1, -1}));
+  EXPECT_THROW(env.step(3), std::logic_error);
+  // Random games: the mask is the set of legal moves, the rewards zero-sum
+  // and paid only at the end.
+  Rng rng(3);
+  for (int game = 0; game < 200; ++game) {
+    env.reset();
+    while (!env.terminated()) {
+      const auto mask = env.action_mask();
+      std::vector<int> legal;
+      for (int a = 0; a < 9; ++a) {
+        EXPECT_EQ(mask[a] != 0, env.state().is_legal(a));
+        if (mask[a]) legal.push_back(a);
+      }
+      env.step(legal[rng.uniform(static_cast<std::uint32_t>(legal.size()))]);
+      if (!env.terminated()) {
+        EXPECT_EQ(env.rewards(), (std::vector<double>{0, 0}));
+      }
+    }
+    EXPECT_EQ(env.cumulative_rewards()[0], -env.cumulative_rewards()[1]);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,47 @@
+// Federated averaging (McMahan et al. 2017) for deep Q-learning: K clients,
+// each with its own copy of an environment whose dynamics differ a little
+// from the others', learn locally; every `local_steps` environment steps a
+// server averages their Q-nets, weighted by the samples each collected in
+// the round, and sends the average back. Only weights travel: no
+// transition leaves a client. The clients of a round run on threads, each
+// with its own seed, so a run is the same whatever the thread count.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "nn/mlp.h"
+#include "rl/agents/dqn.h"
+
+namespace arbor::rl {
+
+// out = sum_k w_k nets[k] / sum_k w_k, tensor by tensor. Throws
+// std::invalid_argument for no nets, weights not positive, or nets of
+// another architecture than out's.
+void federated_average(std::span<const nn::Mlp<float>* const> nets, std::span<const double> weights,
+                       nn::Mlp<float>& out);
+
+struct FedAvgConfig {
+  DqnConfig dqn;            // every client's learner (dqn.total_steps is set from the rounds)
+  long local_steps = 1000;  // environment steps a client takes between averagings
+  int rounds = 50;
+  int threads = 2;
+};
+
+struct FedAvgResult {
+  std::unique_ptr<nn::Mlp<float>> global;  // the last average
+  std::vector<long> client_steps;          // samples each client collected
+  int rounds = 0;
+  double seconds = 0;
+};
+
+FedAvgResult fedavg_dqn(const FedAvgConfig& config,
+                        const std::vector<EnvMaker<DiscreteControlEnv>>& clients,
+                        std::uint64_t seed);
+
+// The greedy policy of a Q-net over `episodes` episodes of `env`.
+Evaluation evaluate_q_net(const nn::Mlp<float>& q, DiscreteControlEnv& env, int episodes,
+                          std::uint64_t seed);
+
+}  // namespace arbor::rl

@@ -116,10 +116,11 @@ class Mcts {
     if (root.expanded())
       for (std::uint32_t i = 0; i < root.num_children; ++i)
         if (arena_[root.first_child + i].action == action) child = root.first_child + i;
-    if (child == NodeArena::kFull || !compact_into_root(child)) {
+    if (child == NodeArena::kFull) {
       set_root(next);
       return false;
     }
+    compact_into_root(child);
     root_state_ = next;
     root_noised_ = false;
     root_tactics_done_ = false;
@@ -696,9 +697,6 @@ class Mcts {
     return best_running_with(v, most);
   }
 
-  // Copies the subtree under `child` (breadth first) to the free end of the
-  // arena, then moves it to the front. Needs free room for the subtree;
-  // without it the tree is dropped.
   // The subtree under `child` slides down to the front of the arena, in
   // place and in its order. A block of children is always allocated after
   // its parent is (at expansion, or by an earlier compaction, which keeps
@@ -707,7 +705,7 @@ class Mcts {
   // slot below; a second pass points the parents at their children's new
   // places (a kept node's rank among the kept). Only the kept nodes are
   // touched, and no fresh memory.
-  bool compact_into_root(std::uint32_t child) {
+  void compact_into_root(std::uint32_t child) {
     const std::uint32_t span = arena_.used() - child;
     const std::size_t words = (span + 63) / 64;
     kept_.assign(words, 0);
@@ -748,12 +746,11 @@ class Mcts {
     }
     arena_.truncate(count);
     root_ = 0;
-    return true;
   }
 
   // Compaction runs between searches, on one thread: relaxed order is
-  // enough, and a sequentially consistent store (a locked exchange on x86)
-  // a field made advance() cost tens of milliseconds on a big tree.
+  // enough. Sequentially consistent stores, a locked exchange each on x86,
+  // made advance() cost tens of milliseconds on a big tree.
   static void copy_node(Node& to, const Node& from) {
     constexpr auto relaxed = std::memory_order_relaxed;
     to.stats.store(from.stats.load(relaxed), relaxed);

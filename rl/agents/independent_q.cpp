@@ -1,7 +1,5 @@
 #include "rl/agents/independent_q.h"
 
-#include <stdexcept>
-
 namespace arbor::rl {
 
 IndependentQResult independent_q_learning(DiscreteParallelEnv& env, const ControlConfig& cfg,

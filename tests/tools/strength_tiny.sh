@@ -22,7 +22,7 @@ q() { sqlite3 "$db" "$1"; }
 points=$(printf '%g' "$(q "SELECT sum(CASE winner WHEN 'a' THEN 1.0 WHEN 'b' THEN 0.0 ELSE 0.5 END) FROM match_games")")
 grep -Eq "^30 playouts +gnugo1 +$points of 2 " "$out/first.txt" || { cat "$out/first.txt"; fail "table is not the stored $points of 2"; }
 counted=$(q "SELECT count(*) FROM match_games WHERE reason LIKE '%scored by area%'")
-grep -Eq " [0-9]+/$counted +[0-9.]+\$" "$out/first.txt" || fail "scorer column is not over the $counted counted games"
+grep -Eq " [0-9]+/$counted +[0-9.]+ +[0-9.]+\$" "$out/first.txt" || fail "scorer column is not over the $counted counted games (then both sides' s/move)"
 run > "$out/second.txt"
 grep -q "arbor against gnugo1: 2 games stored" "$out/second.txt" || fail "the second run played again"
 [[ $(q "SELECT count(*) FROM match_games") == 2 ]] || fail "the second run added games"

@@ -22,6 +22,14 @@ std::vector<double> normalized(const std::vector<double>& w) {
   return p;
 }
 
+// Regret matching: play in proportion to the positive regrets (uniformly
+// when none is positive).
+std::vector<double> regret_matched(const std::vector<double>& regret) {
+  std::vector<double> positive(regret.size());
+  for (std::size_t i = 0; i < regret.size(); ++i) positive[i] = std::max(regret[i], 0.0);
+  return normalized(positive);
+}
+
 // Payoffs of each row against the column mix y, and of each column
 // against the row mix x.
 std::vector<double> row_values(const MatrixGame& g, const std::vector<double>& y) {
@@ -75,11 +83,6 @@ MatrixSolution regret_matching(const MatrixGame& g, int iterations, int record_e
   std::vector<double> row_regret(static_cast<std::size_t>(g.rows), 0.0),
       col_regret(static_cast<std::size_t>(g.cols), 0.0);
   std::vector<double> row_sum(row_regret.size(), 0.0), col_sum(col_regret.size(), 0.0);
-  const auto current = [](const std::vector<double>& regret) {
-    std::vector<double> positive(regret.size());
-    for (std::size_t i = 0; i < regret.size(); ++i) positive[i] = std::max(regret[i], 0.0);
-    return normalized(positive);
-  };
   MatrixSolution out;
   // Round one is pure, each player's first action, as in fictitious play:
   // from no regrets at all both would play uniformly, which in a symmetric
@@ -90,8 +93,10 @@ MatrixSolution regret_matching(const MatrixGame& g, int iterations, int record_e
     return p;
   };
   for (int t = 1; t <= iterations; ++t) {
-    const std::vector<double> x = t == 1 ? first_action(row_regret.size()) : current(row_regret);
-    const std::vector<double> y = t == 1 ? first_action(col_regret.size()) : current(col_regret);
+    const std::vector<double> x =
+        t == 1 ? first_action(row_regret.size()) : regret_matched(row_regret);
+    const std::vector<double> y =
+        t == 1 ? first_action(col_regret.size()) : regret_matched(col_regret);
     const std::vector<double> rv = row_values(g, y), cv = col_values(g, x);
     double row_value = 0, col_value = 0;
     for (std::size_t i = 0; i < x.size(); ++i) row_value += x[i] * rv[i];
@@ -167,11 +172,7 @@ TreeSolution cfr(const GameTree& tree, int iterations, int record_every, bool al
   // The strategies of a walk, fixed before it starts (a set met at several
   // nodes must not change between them).
   const auto match_regrets = [&] {
-    for (std::size_t s = 0; s < sets.size(); ++s) {
-      std::vector<double> positive(regret[s].size());
-      for (std::size_t a = 0; a < positive.size(); ++a) positive[a] = std::max(regret[s][a], 0.0);
-      current[s] = normalized(positive);
-    }
+    for (std::size_t s = 0; s < sets.size(); ++s) current[s] = regret_matched(regret[s]);
   };
   for (int t = 1; t <= iterations; ++t) {
     if (alternating) {

@@ -41,6 +41,7 @@ struct ZeroConfig {
   std::string preset = "tiny";
   std::string init_model;  // empty: generation 0 has fresh weights
   bool aux_heads = false;  // generation 0 of a new run gets ownership and score heads
+  int global_pool = 0;     // the nets pool globally every this many blocks (0: as they are)
   std::int64_t seed = 1;
   // self-play
   int games = 20;
@@ -92,6 +93,12 @@ void add_selfplay(Options& o, ZeroConfig& c) {
         "Generation 0 of a new run gets the auxiliary heads, ownership and score, trained on the "
         "final position of every game that ends on the board (grafted onto --init-model's net "
         "when it has none)");
+  o.add("global-pool", &c.global_pool,
+        "Global pooling every this many residual blocks (each channel's board mean and max "
+        "mapped to a bias of every point): generation 0 of a new run gets it, and a resumed run "
+        "whose newest net has none gets a next generation that is the same net with it added "
+        "(zero maps: the same play until training moves them); 0: the nets stay as they are",
+        0, 64);
   o.add("games", &c.games, "Self-play games", 1, 10'000'000);
   o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
   o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
@@ -149,6 +156,28 @@ std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
   return cli::open_run(c.db, c.game);
 }
 
+// Writes the next generation: `from`'s net with global pooling added (zero
+// maps, so the same play), promoted, and its optimizer's moments carried
+// over (zero for the new maps) so that training goes on as it would have.
+template <Game S>
+void add_global_pooling(selfplay::Store& store, const ZeroConfig& c, const S& start,
+                        const LoadedModel& from) {
+  const auto net = nn::with_global_pooling(*from.net.net, c.global_pool);
+  std::optional<nn::Optimizer> opt;
+  if (from.net.optimizer) {
+    opt.emplace(from.net.optimizer->config, *net);
+    std::copy(from.net.optimizer->state.begin(), from.net.optimizer->state.end(),
+              opt->state().begin());  // the new maps' slots come last and stay zero
+    opt->set_steps(from.net.optimizer->steps);
+  }
+  const int generation = next_generation(store);
+  write_model(store, *net, opt ? &*opt : nullptr, generation, c.db, start, true,
+              "global_pool_every=" + std::to_string(c.global_pool) + " added to generation " +
+                  std::to_string(from.row.generation));
+  std::printf("global pooling every %d blocks added: generation %d -> %d (the same outputs)\n",
+              c.global_pool, from.row.generation, generation);
+}
+
 // The best usable model, making generation 0 on a new run (fresh weights,
 // or a copy of --init-model).
 template <Game S>
@@ -163,8 +192,20 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
         store.models("zero").front().metrics.find(init_digest) == std::string::npos)
       throw ConfigError("init-model: " + c.init_model +
                         " is not the net this run's generation 0 was copied from");
-    if (auto best = newest_usable(store, start, true)) return std::move(*best);
-    throw nn::NnError("no promoted generation of this run has a usable weight file");
+    auto best = newest_usable(store, start, true);
+    if (!best) throw nn::NnError("no promoted generation of this run has a usable weight file");
+    const int every = best->net.net->config().global_pool_every;
+    if (c.global_pool == 0 || every == c.global_pool) return std::move(*best);
+    if (every != 0)
+      throw ConfigError("global-pool: this run's nets pool every " + std::to_string(every) +
+                        " blocks; a run does not change its period");
+    const RunLock lock(c.db);  // one worker adds the generation, the others load it
+    auto again = newest_usable(store, start, true);
+    if (again && again->net.net->config().global_pool_every == 0)
+      add_global_pooling(store, c, start, *again);
+    auto pooled = newest_usable(store, start, true);
+    if (!pooled) throw nn::NnError("no promoted generation of this run has a usable weight file");
+    return std::move(*pooled);
   }
   // Workers started at once on a new run would each make a generation 0;
   // the first to hold the lock makes it, the others load it.
@@ -193,15 +234,25 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
       init.net = nn::with_aux_heads(*init.net, rng);
       how += " aux_heads=added";
     }
+    if (c.global_pool && init.net->config().global_pool_every != c.global_pool) {
+      if (init.net->config().global_pool_every)
+        throw ConfigError("global-pool: " + c.init_model + " pools every " +
+                          std::to_string(init.net->config().global_pool_every) + " blocks");
+      init.net = nn::with_global_pooling(*init.net, c.global_pool);
+      how += " global_pool_every=" + std::to_string(c.global_pool) + " added";
+    }
     write_model(store, *init.net, nullptr, 0, c.db, start, true, how);
   } else {
     Rng rng(static_cast<std::uint64_t>(c.seed));
     nn::NetConfig config = net_config_of(start, c.preset);
     config.aux_heads = c.aux_heads ? 1 : 0;
+    config.global_pool_every = c.global_pool;
+    nn::validate(config);  // a period longer than the preset's tower is refused by name
     nn::PolicyValueNet<float> net(config);
     net.init(rng);
-    write_model(store, net, nullptr, 0, c.db, start, true,
-                c.aux_heads ? "initial aux_heads=1" : "initial");
+    std::string how = c.aux_heads ? "initial aux_heads=1" : "initial";
+    if (c.global_pool) how += " global_pool_every=" + std::to_string(c.global_pool);
+    write_model(store, net, nullptr, 0, c.db, start, true, how);
   }
   return load_model(store, *store.best_model(), start);
 }

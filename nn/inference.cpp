@@ -57,6 +57,8 @@ InferenceNet::InferenceNet(const PolicyValueNet<float>& net, int max_batch)
     const std::string p = "block" + std::to_string(b);
     convs_.push_back(make_conv(p + ".conv1.weight", p + ".bn1", c));
     convs_.push_back(make_conv(p + ".conv2.weight", p + ".bn2", c));
+    gpool_.push_back(config_.global_pool_block(b) ? net.tensor(p + ".gpool.weight").value
+                                                  : Buffer<float>());
   }
   fold(net, "policy.bn", scale, shift);
   policy_conv_ = {scaled_rows(net.tensor("policy.conv.weight").value, scale), shift};
@@ -76,6 +78,8 @@ InferenceNet::InferenceNet(const PolicyValueNet<float>& net, int max_batch)
   pr_.resize(rows * config_.policy_channels);
   vr_.resize(rows * config_.value_channels);
   vh_.resize(static_cast<std::size_t>(max_batch) * config_.value_hidden);
+  pooled_.resize(static_cast<std::size_t>(max_batch) * 2 * c);
+  pool_bias_.resize(static_cast<std::size_t>(max_batch) * c);
   // One warm-up pass sizes the convolutions' scratch for max_batch.
   Buffer<float> in(static_cast<std::size_t>(max_batch) * config_.input_size(), 0.0f);
   Buffer<float> logits(static_cast<std::size_t>(max_batch) * config_.num_actions),
@@ -91,6 +95,36 @@ void InferenceNet::evaluate(const float* inputs, int batch, float* logits, float
   }
 }
 
+// b_ [n * area][c] gets, at every point, the block's pooling map of its
+// sample's channel means and maxima.
+void InferenceNet::add_pooled(const Buffer<float>& map, int n) {
+  const int area = config_.area(), c = config_.channels;
+  for (int s = 0; s < n; ++s) {
+    const float* x = b_.data() + static_cast<std::size_t>(s) * area * c;
+    float* mean = pooled_.data() + static_cast<std::size_t>(s) * 2 * c;
+    float* max = mean + c;
+    for (int ch = 0; ch < c; ++ch) {
+      mean[ch] = 0;
+      max[ch] = x[ch];
+    }
+    for (int q = 0; q < area; ++q)
+      for (int ch = 0; ch < c; ++ch) {
+        const float v = x[static_cast<std::size_t>(q) * c + ch];
+        mean[ch] += v;
+        max[ch] = std::max(max[ch], v);
+      }
+    for (int ch = 0; ch < c; ++ch) mean[ch] /= static_cast<float>(area);
+  }
+  Map(pool_bias_.data(), n, c).noalias() =
+      ConstMap(pooled_.data(), n, 2 * c) * ConstMap(map.data(), c, 2 * c).transpose();
+  for (int s = 0; s < n; ++s) {
+    const float* bias = pool_bias_.data() + static_cast<std::size_t>(s) * c;
+    float* x = b_.data() + static_cast<std::size_t>(s) * area * c;
+    for (int q = 0; q < area; ++q)
+      for (int ch = 0; ch < c; ++ch) x[static_cast<std::size_t>(q) * c + ch] += bias[ch];
+  }
+}
+
 void InferenceNet::run(const float* inputs, int n, float* logits, float* values) {
   const int area = config_.area(), planes = config_.input_planes, c = config_.channels;
   const int rows = n * area;
@@ -103,6 +137,7 @@ void InferenceNet::run(const float* inputs, int n, float* logits, float* values)
   stem_.conv.forward(x0_.data(), n, a_.data(), {stem_.bias.data(), nullptr, true});
   for (std::size_t k = 0; k < convs_.size(); k += 2) {
     convs_[k].conv.forward(a_.data(), n, b_.data(), {convs_[k].bias.data(), nullptr, true});
+    if (!gpool_[k / 2].empty()) add_pooled(gpool_[k / 2], n);
     // The residual is read and the output written at the same element only.
     convs_[k + 1].conv.forward(b_.data(), n, a_.data(),
                                {convs_[k + 1].bias.data(), a_.data(), true});

@@ -38,15 +38,18 @@ class InferenceNet {
     Buffer<float> bias;
   };
   void run(const float* inputs, int n, float* logits, float* values);
+  void add_pooled(const Buffer<float>& map, int n);
 
   NetConfig config_;
   int max_batch_;
   Conv stem_;
   std::vector<Conv> convs_;  // two per block
+  // Per block: its pooling map [channels][2 channels], empty if it pools not.
+  std::vector<Buffer<float>> gpool_;
   Head policy_conv_, value_conv_;
   Buffer<float> policy_fc_w_, policy_fc_b_, value_fc1_w_, value_fc1_b_, value_fc2_w_;
   float value_fc2_b_ = 0;
-  Buffer<float> x0_, a_, b_, pr_, vr_, vh_;
+  Buffer<float> x0_, a_, b_, pr_, vr_, vh_, pooled_, pool_bias_;
 };
 
 }  // namespace arbor::nn

@@ -115,6 +115,9 @@ PolicyValueNet<T>::PolicyValueNet(const NetConfig& config) : config_(config) {
     score_w_ = add("score.fc.weight", {1, config_.value_hidden}, true, true);
     score_b_ = add("score.fc.bias", {1}, true, false);
   }
+  for (int b = 0; b < config_.blocks; ++b)
+    if (config_.global_pool_block(b))
+      blocks_[b].gpool = add("block" + std::to_string(b) + ".gpool.weight", {c, 2 * c}, true, true);
   weights_changed();
 }
 
@@ -122,10 +125,11 @@ template <class T>
 void PolicyValueNet<T>::init_tensor(Tensor<T>& t, Rng& rng) {
   std::size_t fan_in = 1;
   for (std::size_t d = 1; d < t.shape.size(); ++d) fan_in *= static_cast<std::size_t>(t.shape[d]);
-  // tanh or linear after value.fc2 and the aux heads: unit gain; ReLU
-  // elsewhere: He's factor 2.
+  // tanh or linear after value.fc2, the aux heads and the pooling maps (added
+  // to activations already through their ReLU): unit gain; ReLU elsewhere:
+  // He's factor 2.
   const bool relu_after = t.name != "value.fc2.weight" && !t.name.starts_with("ownership.") &&
-                          !t.name.starts_with("score.");
+                          !t.name.starts_with("score.") && !t.name.ends_with(".gpool.weight");
   const double gain = relu_after ? 2.0 : 1.0;
   const double std = std::sqrt(gain / static_cast<double>(fan_in));
   for (T& v : t.value) v = static_cast<T>(std * normal(rng));
@@ -295,6 +299,74 @@ void PolicyValueNet<T>::norm_backward(Norm& bn, Buffer<T>& dy, int rows, int cha
 }
 
 template <class T>
+void PolicyValueNet<T>::pool_forward(Block& b, int n) {
+  const int area = config_.area(), c = config_.channels;
+  b.pooled.resize(static_cast<std::size_t>(n) * 2 * c);
+  b.argmax.resize(static_cast<std::size_t>(n) * c);
+  for (int s = 0; s < n; ++s) {
+    const T* r = b.r1.data() + static_cast<std::size_t>(s) * area * c;
+    T* mean = b.pooled.data() + static_cast<std::size_t>(s) * 2 * c;
+    T* max = mean + c;
+    int* at = b.argmax.data() + static_cast<std::size_t>(s) * c;
+    for (int ch = 0; ch < c; ++ch) {
+      mean[ch] = T(0);
+      max[ch] = r[ch];
+      at[ch] = 0;
+    }
+    for (int q = 0; q < area; ++q)
+      for (int ch = 0; ch < c; ++ch) {
+        const T v = r[static_cast<std::size_t>(q) * c + ch];
+        mean[ch] += v;
+        if (v > max[ch]) {
+          max[ch] = v;
+          at[ch] = q;
+        }
+      }
+    for (int ch = 0; ch < c; ++ch) mean[ch] /= static_cast<T>(area);
+  }
+  // bias [n][c] = pooled [n][2c] * W^T, added to every point of its sample.
+  dbias_.resize(static_cast<std::size_t>(n) * c);
+  Map<T>(dbias_.data(), n, c).noalias() =
+      ConstMap<T>(b.pooled.data(), n, 2 * c) *
+      ConstMap<T>(tensors_[b.gpool].value.data(), c, 2 * c).transpose();
+  b.pooled_in.resize(b.r1.size());
+  for (int s = 0; s < n; ++s)
+    for (int q = 0; q < area; ++q)
+      for (int ch = 0; ch < c; ++ch) {
+        const std::size_t i = (static_cast<std::size_t>(s) * area + q) * c + ch;
+        b.pooled_in[i] = b.r1[i] + dbias_[static_cast<std::size_t>(s) * c + ch];
+      }
+}
+
+template <class T>
+void PolicyValueNet<T>::pool_backward(Block& b, Buffer<T>& d, int n) {
+  const int area = config_.area(), c = config_.channels;
+  dbias_.assign(static_cast<std::size_t>(n) * c, T(0));
+  for (int s = 0; s < n; ++s)
+    for (int q = 0; q < area; ++q)
+      for (int ch = 0; ch < c; ++ch)
+        dbias_[static_cast<std::size_t>(s) * c + ch] +=
+            d[(static_cast<std::size_t>(s) * area + q) * c + ch];
+  ConstMap<T> dbias(dbias_.data(), n, c);
+  Map<T>(tensors_[b.gpool].grad.data(), c, 2 * c).noalias() +=
+      dbias.transpose() * ConstMap<T>(b.pooled.data(), n, 2 * c);
+  dpooled_.resize(static_cast<std::size_t>(n) * 2 * c);
+  Map<T>(dpooled_.data(), n, 2 * c).noalias() =
+      dbias * ConstMap<T>(tensors_[b.gpool].value.data(), c, 2 * c);
+  for (int s = 0; s < n; ++s) {
+    const T* dmean = dpooled_.data() + static_cast<std::size_t>(s) * 2 * c;
+    const T* dmax = dmean + c;
+    T* ds = d.data() + static_cast<std::size_t>(s) * area * c;
+    for (int q = 0; q < area; ++q)
+      for (int ch = 0; ch < c; ++ch)
+        ds[static_cast<std::size_t>(q) * c + ch] += dmean[ch] / static_cast<T>(area);
+    for (int ch = 0; ch < c; ++ch)
+      ds[static_cast<std::size_t>(b.argmax[static_cast<std::size_t>(s) * c + ch]) * c + ch] +=
+          dmax[ch];
+  }
+}
+
+template <class T>
 void PolicyValueNet<T>::forward(std::span<const T> inputs, int n, std::span<T> logits,
                                 std::span<T> values, bool training, AuxSpans<T> aux) {
   const int area = config_.area(), planes = config_.input_planes, c = config_.channels;
@@ -328,8 +400,9 @@ void PolicyValueNet<T>::forward(std::span<const T> inputs, int n, std::span<T> l
     b.conv1.forward.forward(x->data(), n, b.c1.data());
     norm_forward(b.bn1, b.c1, rows, c, b.r1, training);
     relu_in_place(b.r1);
+    if (b.gpool >= 0) pool_forward(b, n);
     b.c2.resize(x->size());
-    b.conv2.forward.forward(b.r1.data(), n, b.c2.data());
+    b.conv2.forward.forward(b.conv2_in().data(), n, b.c2.data());
     norm_forward(b.bn2, b.c2, rows, c, b.out, training);
     for (std::size_t i = 0; i < b.out.size(); ++i) b.out[i] += (*x)[i];
     relu_in_place(b.out);
@@ -487,9 +560,10 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
     relu_backward(dtrunk, b.out);  // now the gradient by bn2 + skip
     d2 = dtrunk;
     norm_backward(b.bn2, d2, rows, c);
-    b.conv2.forward.backward_weights(b.r1.data(), d2.data(), n,
+    b.conv2.forward.backward_weights(b.conv2_in().data(), d2.data(), n,
                                      tensors_[b.conv2.weight].grad.data());
     b.conv2.transposed.forward(d2.data(), n, d1.data());
+    if (b.gpool >= 0) pool_backward(b, d1, n);
     relu_backward(d1, b.r1);
     norm_backward(b.bn1, d1, rows, c);
     b.conv1.forward.backward_weights(b.in->data(), d1.data(), n,
@@ -513,8 +587,22 @@ std::unique_ptr<PolicyValueNet<T>> with_aux_heads(const PolicyValueNet<T>& net, 
   return out;
 }
 
+template <class T>
+std::unique_ptr<PolicyValueNet<T>> with_global_pooling(const PolicyValueNet<T>& net, int every) {
+  NetConfig config = net.config();
+  config.global_pool_every = every;
+  auto out = std::make_unique<PolicyValueNet<T>>(config);  // its pooling maps are zero
+  for (const Tensor<T>& t : net.tensors()) out->tensor(t.name).value = t.value;
+  out->weights_changed();
+  return out;
+}
+
 template class PolicyValueNet<float>;
 template class PolicyValueNet<double>;
+template std::unique_ptr<PolicyValueNet<float>> with_global_pooling(const PolicyValueNet<float>&,
+                                                                    int);
+template std::unique_ptr<PolicyValueNet<double>> with_global_pooling(const PolicyValueNet<double>&,
+                                                                     int);
 template std::unique_ptr<PolicyValueNet<float>> with_aux_heads(const PolicyValueNet<float>&, Rng&);
 template std::unique_ptr<PolicyValueNet<double>> with_aux_heads(const PolicyValueNet<double>&,
                                                                 Rng&);

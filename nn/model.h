@@ -12,6 +12,11 @@
 // (a 1x1 conv of the trunk to one channel, plus a bias, tanh a point) and
 // score (a linear output of the value head's hidden layer).
 //
+// With config.global_pool_every = k, every k-th block pools the activations
+// of its first convolution over the board, each channel's mean and max, and
+// adds a linear map of them (blockN.gpool.weight, [channels][2 channels]) to
+// every point of its second convolution's input.
+//
 // Inputs are [n][planes][height][width]; the heads' fully connected layers
 // read their features position-major (index = position * channels + channel).
 #pragma once
@@ -114,8 +119,14 @@ class PolicyValueNet {
   struct Block {
     Conv conv1, conv2;
     Norm bn1, bn2;
+    int gpool = -1;                 // the pooling map's tensor, in a pooling block
     const Buffer<T>* in = nullptr;  // the previous block's out, or the stem's
     Buffer<T> c1, r1, c2, out;      // activations of the last forward
+    // A pooling block's: [n][2 channels] means then maxima of r1, the point
+    // of each maximum, and r1 plus the pooled map (its second conv's input).
+    Buffer<T> pooled, pooled_in;
+    std::vector<int> argmax;
+    const Buffer<T>& conv2_in() const { return gpool >= 0 ? pooled_in : r1; }
   };
 
   int add(const std::string& name, std::vector<int> shape, bool trainable, bool decay);
@@ -127,6 +138,9 @@ class PolicyValueNet {
   void norm_forward(Norm& bn, const Buffer<T>& x, int rows, int channels, Buffer<T>& y,
                     bool training);
   void norm_backward(Norm& bn, Buffer<T>& dy, int rows, int channels);
+  void pool_forward(Block& b, int n);
+  // d (the gradient by the second conv's input) becomes the gradient by r1.
+  void pool_backward(Block& b, Buffer<T>& d, int n);
 
   NetConfig config_;
   std::vector<Tensor<T>> tensors_;
@@ -145,13 +159,20 @@ class PolicyValueNet {
   Buffer<T> own_;  // the ownership head's tanh outputs [n * area]
   bool aux_ran_ = false;
   // Gradient buffers, kept so that a training step allocates nothing.
-  Buffer<T> dtrunk_, d1_, d2_, dpre_, dh_, dvr_, dpr_, down_;
+  Buffer<T> dtrunk_, d1_, d2_, dpre_, dh_, dvr_, dpr_, down_, dbias_, dpooled_;
 };
 
 // The same net with aux heads, drawn afresh from `rng`, beside every tensor
 // of `net` copied: a run adds the auxiliary targets to a trained net.
 template <class T>
 std::unique_ptr<PolicyValueNet<T>> with_aux_heads(const PolicyValueNet<T>& net, Rng& rng);
+
+// The same net with global pooling every `every` blocks, each pooling map
+// zero (so its outputs are the net's own until training moves them), beside
+// every tensor of `net` copied: a run adds global pooling to a trained net.
+// The new tensors come after the old ones in tensors().
+template <class T>
+std::unique_ptr<PolicyValueNet<T>> with_global_pooling(const PolicyValueNet<T>& net, int every);
 
 extern template class PolicyValueNet<float>;
 extern template class PolicyValueNet<double>;

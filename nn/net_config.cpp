@@ -44,6 +44,9 @@ void validate(const NetConfig& c) {
   check_range("value_channels", c.value_channels, 1, 64);
   check_range("value_hidden", c.value_hidden, 1, 4096);
   check_range("aux_heads", c.aux_heads, 0, 1);
+  // A period longer than the tower pools in no block: a net that claims
+  // global pooling and has none is refused rather than built.
+  check_range("global_pool_every", c.global_pool_every, 0, c.blocks);
 }
 
 std::string describe(const NetConfig& c) {
@@ -51,6 +54,7 @@ std::string describe(const NetConfig& c) {
   os << c.blocks << "x" << c.channels << " on " << c.input_planes << "x" << c.height << "x"
      << c.width << " -> " << c.num_actions << " actions";
   if (c.aux_heads) os << " + ownership and score";
+  if (c.global_pool_every) os << ", global pooling every " << c.global_pool_every << " blocks";
   return os.str();
 }
 

@@ -29,6 +29,16 @@ struct NetConfig {
   // position of games that end on the board: ownership (a tanh a point) and
   // score (the final margin). 0: none (every net before them).
   int aux_heads = 0;
+  // k > 0: every k-th residual block (blocks k-1, 2k-1, ...) pools its first
+  // convolution's activations over the board (each channel's mean and max)
+  // and adds a linear map of them to every point before its second
+  // convolution (KataGo's global pooling), so that whole-board facts (who
+  // leads, a ko, the komi) reach every point. 0: none.
+  int global_pool_every = 0;
+
+  bool global_pool_block(int block) const {
+    return global_pool_every > 0 && block % global_pool_every == global_pool_every - 1;
+  }
 
   int area() const { return height * width; }
   int input_size() const { return input_planes * area(); }

@@ -131,12 +131,14 @@ std::string serialize_net(const PolicyValueNet<float>& net, const std::string& t
   w.bytes(kMagic, sizeof kMagic);
   w.u32(kWeightFormatVersion);
   w.u64(0);  // file size, patched below
-  const int fields[] = {c.input_planes, c.height,   c.width,           c.num_actions,
-                        c.blocks,       c.channels, c.policy_channels, c.value_channels,
-                        c.value_hidden, c.aux_heads};
-  // A net without aux heads is written as before them (nine fields), so
-  // that every build reads it.
-  const std::size_t count = c.aux_heads ? std::size(fields) : std::size(fields) - 1;
+  const int fields[] = {c.input_planes,    c.height,           c.width,
+                        c.num_actions,     c.blocks,           c.channels,
+                        c.policy_channels, c.value_channels,   c.value_hidden,
+                        c.aux_heads,       c.global_pool_every};
+  // Trailing fields that are zero are not written: a net without aux heads
+  // or global pooling keeps the layout from before them, so that every
+  // build reads it.
+  const std::size_t count = c.global_pool_every ? 11 : c.aux_heads ? 10 : 9;
   w.u32(static_cast<std::uint32_t>(count));
   for (std::size_t i = 0; i < count; ++i) w.u32(static_cast<std::uint32_t>(fields[i]));
   w.str(tag);
@@ -225,8 +227,8 @@ LoadedNet parse_net(const std::string& bytes, const std::string& source) {
   Reader r(bytes, body, source);
   for (int i = 0; i < 5; ++i) r.u32("header");  // magic, version, size: checked above
   const std::uint32_t count = r.u32("architecture field count");
-  if (count != 9 && count != 10)
-    r.fail("the architecture has " + std::to_string(count) + " fields, expected 9 or 10");
+  if (count < 9 || count > 11)
+    r.fail("the architecture has " + std::to_string(count) + " fields, expected 9 to 11");
   NetConfig c;
   c.input_planes = arch_field(r, "input_planes");
   c.height = arch_field(r, "height");
@@ -237,7 +239,8 @@ LoadedNet parse_net(const std::string& bytes, const std::string& source) {
   c.policy_channels = arch_field(r, "policy_channels");
   c.value_channels = arch_field(r, "value_channels");
   c.value_hidden = arch_field(r, "value_hidden");
-  if (count == 10) c.aux_heads = arch_field(r, "aux_heads");
+  if (count >= 10) c.aux_heads = arch_field(r, "aux_heads");
+  if (count >= 11) c.global_pool_every = arch_field(r, "global_pool_every");
   try {
     validate(c);
   } catch (const NnError& e) {

@@ -4,7 +4,8 @@
 // Layout (all integers and floats little-endian):
 //   "ARBORNN\0", u32 format version, u64 file size,
 //   u32 field count + that many u32 architecture fields (NetConfig order;
-//     9 for a net without aux heads, 10 with the aux_heads field),
+//     9 for a net without aux heads or global pooling, 10 with the
+//     aux_heads field, 11 with global_pool_every after it),
 //   u32 length + bytes of the tag (what the planes mean, e.g. "go 9x9 17"),
 //   u32 tensor count, then per tensor: u32 name length, name, u32 rank,
 //     rank x u32 dimensions, float32 values,

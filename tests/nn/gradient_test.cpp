@@ -235,6 +235,62 @@ TEST(NetGradient, AddingAuxHeadsKeepsPolicyAndValue) {
   EXPECT_NE(own[0], own[c.area()]);
 }
 
+TEST(NetGradient, GlobalPoolingMatchesFiniteDifferences) {
+  NetConfig c = tiny_config();
+  c.global_pool_every = 1;  // both blocks pool: the gradient crosses one pooling into the next
+  Rng rng(11);
+  PolicyValueNet<double> net(c);
+  net.init(rng);
+  for (auto& t : net.tensors())
+    if (t.name.ends_with(".gamma") || t.name.ends_with(".beta"))
+      for (double& v : t.value) v = 0.5 + rng.uniform_double();
+  net.weights_changed();
+  int maps = 0;
+  for (const auto& t : net.tensors()) maps += t.name.ends_with(".gpool.weight");
+  EXPECT_EQ(maps, 2);
+  const int n = 3;
+  const Targets targets = random_targets(c, n, rng);
+  std::vector<double> dl, dv;
+  loss_of(net, targets, n, &dl, &dv);
+  net.zero_grad();
+  net.backward(dl, dv);
+  net.add_l2_gradient(kL2);
+  const int checked =
+      check_finite_differences(net, [&] { return loss_of(net, targets, n, nullptr, nullptr); });
+  EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
+}
+
+TEST(NetGradient, AddingGlobalPoolingKeepsTheOutputsAndTrainingMovesTheMaps) {
+  NetConfig c = tiny_config();
+  c.blocks = 3;
+  c.aux_heads = 1;
+  Rng rng(6);
+  PolicyValueNet<double> net(c);
+  net.init(rng);
+  const auto pooled = with_global_pooling(net, 2);
+  EXPECT_EQ(pooled->config().global_pool_every, 2);
+  // Block 1 of 0..2 pools; its map is the last tensor, zero.
+  ASSERT_EQ(pooled->tensors().size(), net.tensors().size() + 1);
+  EXPECT_EQ(pooled->tensors().back().name, "block1.gpool.weight");
+  for (double v : pooled->tensors().back().value) EXPECT_EQ(v, 0.0);
+  const int n = 2;
+  const Targets t = random_targets(c, n, rng);
+  std::vector<double> l1(static_cast<std::size_t>(n) * c.num_actions), v1(n), l2(l1.size()), v2(n);
+  net.forward(t.inputs, n, l1, v1, false);
+  pooled->forward(t.inputs, n, l2, v2, false);
+  EXPECT_EQ(l1, l2);
+  EXPECT_EQ(v1, v2);
+  // A zero map still gets a gradient: the pooled facts reach it.
+  std::vector<double> dl(l1.size()), dv(n);
+  pooled->forward(t.inputs, n, l2, v2, true);
+  policy_value_loss<double>(l2, v2, t.pi, t.z, t.legal, n, c.num_actions, dl, dv);
+  pooled->zero_grad();
+  pooled->backward(dl, dv);
+  double norm = 0;
+  for (double g : pooled->tensor("block1.gpool.weight").grad) norm += g * g;
+  EXPECT_GT(norm, 1e-12);
+}
+
 TEST(NetGradient, LossGradientByLogitsIsSoftmaxMinusTarget) {
   // One position, three actions, the middle one illegal: p = softmax over {0, 2}.
   const std::vector<double> logits{1.0, 5.0, 2.0}, values{0.5};
@@ -264,8 +320,9 @@ void randomise_running_statistics(PolicyValueNet<float>& net, Rng& rng) {
 }
 
 TEST(NetForward, MatchesDirectLoopsOnRandomWeights) {
-  for (const int size : {9, 7}) {
+  for (const int size : {9, 7, 5}) {
     NetConfig c;
+    c.global_pool_every = size == 5 ? 2 : 0;  // the pooling block, checked by its direct loops
     c.input_planes = 5;
     c.height = size;
     c.width = size;

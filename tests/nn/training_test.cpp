@@ -118,7 +118,8 @@ NetConfig go_like(int size, int planes) {
 
 TEST(Training, FoldedInferenceMatchesTrainingNetInEvalMode) {
   for (const int size : {9, 19, 6}) {
-    const NetConfig c = go_like(size, 17);
+    NetConfig c = go_like(size, 17);
+    c.global_pool_every = size == 9 ? 2 : size == 6 ? 1 : 0;  // with and without pooling blocks
     Rng rng(static_cast<std::uint64_t>(size));
     PolicyValueNet<float> net(c);
     net.init(rng);

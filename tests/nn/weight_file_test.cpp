@@ -138,6 +138,31 @@ TEST(WeightFile, AuxHeadsRoundTripAndNetsWithoutThemKeepTheOldLayout) {
       << expect_error(reseal(bad));
 }
 
+TEST(WeightFile, GlobalPoolingRoundTripsAndAClaimBeyondTheTowerIsRefused) {
+  NetConfig c = small_config();
+  Rng rng(9);
+  c.global_pool_every = 1;
+  PolicyValueNet<float> net(c);
+  net.init(rng);  // pooling maps drawn, not zero: the outputs depend on them
+  const std::string bytes = serialize_net(net, "test 5x5");
+  EXPECT_EQ(u32_at(bytes, 20), 11u);
+  const LoadedNet loaded = parse_net(bytes, "pool.arbnn");
+  EXPECT_EQ(loaded.net->config(), c);
+  const TrainingBatch batch = random_batch(c, 3, rng);
+  InferenceNet a(net, 3), b(*loaded.net, 3);
+  std::vector<float> la(3 * 26), lb(3 * 26), va(3), vb(3);
+  a.evaluate(batch.inputs.data(), 3, la.data(), va.data());
+  b.evaluate(batch.inputs.data(), 3, lb.data(), vb.data());
+  EXPECT_EQ(la, lb);
+  EXPECT_EQ(va, vb);
+
+  // The period is the eleventh field; one longer than the tower is refused.
+  std::string bad = bytes;
+  bad[24 + 10 * 4] = static_cast<char>(c.blocks + 1);
+  EXPECT_NE(expect_error(reseal(bad)).find("global_pool_every"), std::string::npos)
+      << expect_error(reseal(bad));
+}
+
 TEST(WeightFile, OptimizerStateResumesTrainingExactly) {
   const NetConfig c = small_config();
   for (const OptimizerKind kind : {OptimizerKind::kSgd, OptimizerKind::kAdam}) {

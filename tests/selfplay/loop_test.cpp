@@ -302,6 +302,67 @@ TEST(Loop, AuxHeadsAreTrainedAndGraftedOntoAnInitModel) {
   EXPECT_NE(gen1.net->tensor("score.fc.weight").value, gen0.net->tensor("score.fc.weight").value);
 }
 
+// Global pooling added to a run under way: the resumed run's next generation
+// is the newest net with zero pooling maps (every old tensor and optimizer
+// moment as it was), and the generation trained from it moves the maps.
+TEST(Loop, GlobalPoolingIsAddedToAResumedRunAsTheSameNetThenTrained) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  const auto loop = [&](std::vector<std::string> extra) {
+    std::vector<std::string> argv{ARBOR_BINARY,   "loop", "--db",           db,  "--game",    "go",
+                                  "--size",       "5",    "--iterations",   "1", "--games",   "4",
+                                  "--visits",     "8",    "--steps",        "4", "--batch",   "16",
+                                  "--gate-games", "0",    "--report-games", "0", "--threads", "1",
+                                  "--optimizer",  "adam", "--resign-value", "-1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::run_process(argv);
+  };
+  auto r = loop({});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = loop({"--global-pool", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("global pooling every 2 blocks added: generation 1 -> 2"), std::string::npos)
+      << r.out;
+  const auto models = open_store(db, false)->models();
+  ASSERT_EQ(models.size(), 4u);
+  EXPECT_TRUE(models[2].promoted);
+  EXPECT_NE(models[2].metrics.find("global_pool_every=2 added to generation 1"), std::string::npos)
+      << models[2].metrics;
+  const nn::LoadedNet before = nn::load_net(models[1].path), added = nn::load_net(models[2].path),
+                      trained = nn::load_net(models[3].path);
+  ASSERT_EQ(before.net->config().global_pool_every, 0);
+  ASSERT_EQ(added.net->config().global_pool_every, 2);
+  ASSERT_EQ(trained.net->config().global_pool_every, 2);
+  for (const auto& t : before.net->tensors())
+    EXPECT_EQ(added.net->tensor(t.name).value, t.value) << t.name;
+  // The tiny preset's four blocks: blocks 1 and 3 pool.
+  for (const char* map : {"block1.gpool.weight", "block3.gpool.weight"}) {
+    for (float w : added.net->tensor(map).value) ASSERT_EQ(w, 0.0f) << map;
+    EXPECT_NE(trained.net->tensor(map).value, added.net->tensor(map).value) << map;
+  }
+  ASSERT_TRUE(before.optimizer && added.optimizer);
+  EXPECT_EQ(added.optimizer->steps, before.optimizer->steps);
+  ASSERT_EQ(added.optimizer->state.size(), before.optimizer->state.size() + 4);  // 2 maps x 2
+  for (std::size_t i = 0; i < before.optimizer->state.size(); ++i)
+    EXPECT_EQ(added.optimizer->state[i], before.optimizer->state[i]) << i;
+
+  // A run keeps its period; a new net cannot pool beyond its tower.
+  r = loop({"--global-pool", "3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a run does not change its period"), std::string::npos) << r.err;
+  EXPECT_EQ(open_store(db, false)->models().size(), 4u);
+  const auto fresh =
+      testing::run_process({ARBOR_BINARY,    "loop", "--db",           dir.file("fresh.sqlite"),
+                            "--game",        "go",   "--size",         "5",
+                            "--iterations",  "1",    "--games",        "2",
+                            "--visits",      "4",    "--steps",        "2",
+                            "--threads",     "1",    "--report-games", "0",
+                            "--global-pool", "5"});
+  EXPECT_NE(fresh.exit_code, 0);
+  EXPECT_NE(fresh.err.find("global_pool_every 5 is out of range [0, 4]"), std::string::npos)
+      << fresh.err;
+}
+
 // A warm start from a net whose value head has collapsed (as the shipped 9x9
 // SL policy's had, its weights driven to zero while only the policy
 // trained): generation 0 keeps the trunk and the policy and gets a value head

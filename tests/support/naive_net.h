@@ -2,6 +2,7 @@
 // transforms, no GEMM, written for obviousness rather than speed.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -70,6 +71,31 @@ std::pair<std::vector<double>, std::vector<double>> naive_forward(const nn::Poli
     auto t = naive_conv3x3(a, values(p + ".conv1.weight"), n, h, w, c.channels, c.channels);
     bn(t, c.channels, p + ".bn1");
     relu(t);
+    if (c.global_pool_block(b)) {
+      // Each sample's channel means and maxima, mapped to one bias a channel.
+      const auto map = values(p + ".gpool.weight");
+      const int ch = c.channels;
+      for (int s = 0; s < n; ++s) {
+        std::vector<double> pooled(2 * static_cast<std::size_t>(ch), 0.0);
+        for (int k = 0; k < ch; ++k) {
+          double sum = 0, max = -1e300;
+          for (int q = 0; q < area; ++q) {
+            const double v = t[(static_cast<std::size_t>(s) * area + q) * ch + k];
+            sum += v;
+            max = std::max(max, v);
+          }
+          pooled[k] = sum / area;
+          pooled[ch + k] = max;
+        }
+        for (int k = 0; k < ch; ++k) {
+          double bias = 0;
+          for (int j = 0; j < 2 * ch; ++j)
+            bias += map[static_cast<std::size_t>(k) * 2 * ch + j] * pooled[j];
+          for (int q = 0; q < area; ++q)
+            t[(static_cast<std::size_t>(s) * area + q) * ch + k] += bias;
+        }
+      }
+    }
     t = naive_conv3x3(t, values(p + ".conv2.weight"), n, h, w, c.channels, c.channels);
     bn(t, c.channels, p + ".bn2");
     for (std::size_t i = 0; i < a.size(); ++i) a[i] = std::max(0.0, a[i] + t[i]);

@@ -336,6 +336,8 @@ Command add_bench_command(CLI::App& parent) {
                 65536);
   noptions->add("seconds", &ncfg->seconds, "Seconds per figure", 0.01, 3600.0);
   noptions->add("threads", &ncfg->threads, "Nets running at once, one per thread", 1, 64);
+  noptions->add("global-pool", &ncfg->global_pool,
+                "Also measure each net with global pooling every this many blocks (0: not)", 0, 64);
   noptions->add("seed", &ncfg->seed, "Seed of the weights and inputs", 0,
                 std::numeric_limits<std::int64_t>::max());
   return {app, [=] {

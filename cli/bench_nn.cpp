@@ -122,15 +122,24 @@ int run_nn_bench(const NnBenchConfig& cfg) {
   std::printf("%-8s %-6s %-10s %8s %14s\n", "preset", "board", "work", "batch", "per second");
   for (const std::string& preset : presets)
     for (int size : sizes) {
-      const nn::NetConfig c = net_config(cfg, preset, size);
+      nn::NetConfig plain = net_config(cfg, preset, size), pooled = plain;
+      pooled.global_pool_every = cfg.global_pool;
+      if (cfg.global_pool > plain.blocks)
+        throw ConfigError("global-pool: " + std::to_string(cfg.global_pool) +
+                          " is longer than the " + preset + " preset's " +
+                          std::to_string(plain.blocks) + " blocks");
+      std::vector<std::pair<std::string, nn::NetConfig>> nets{{preset, plain}};
+      if (cfg.global_pool) nets.emplace_back(preset + "+gp", pooled);
       char board[16];
       std::snprintf(board, sizeof board, "%dx%d", size, size);
       for (int batch : batches)
-        std::printf("%-8s %-6s %-10s %8d %14.0f\n", preset.c_str(), board, "forward", batch,
-                    forward_rate(c, batch, cfg));
+        for (const auto& [name, c] : nets)
+          std::printf("%-8s %-6s %-10s %8d %14.0f\n", name.c_str(), board, "forward", batch,
+                      forward_rate(c, batch, cfg));
       if (cfg.train_batch > 0)
-        std::printf("%-8s %-6s %-10s %8d %14.0f\n", preset.c_str(), board, "train", cfg.train_batch,
-                    training_rate(c, cfg));
+        for (const auto& [name, c] : nets)
+          std::printf("%-8s %-6s %-10s %8d %14.0f\n", name.c_str(), board, "train", cfg.train_batch,
+                      training_rate(c, cfg));
     }
   return 0;
 }

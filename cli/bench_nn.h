@@ -14,6 +14,9 @@ struct NnBenchConfig {
   int train_batch = 256;
   double seconds = 1.0;
   int threads = 1;  // 2: two nets, one per thread, measured together
+  // k > 0: each figure also for the same net with global pooling every k
+  // blocks, on the next line, so that its cost is read side by side.
+  int global_pool = 0;
   std::int64_t seed = 1;
 };
 

@@ -36,9 +36,7 @@ class LoadedNetForSearch {
   LoadedNetForSearch(const std::string& path, const S& example, const std::string& flag) {
     try {
       loaded_ = nn::load_net(path);
-      const PlaneShape p = example.plane_shape();
-      nn::check_compatible(loaded_, path, p.planes, p.height, p.width, example.num_actions(),
-                           tag_of(example));
+      check_net_for(loaded_, path, example);
     } catch (const nn::NnError& err) {
       throw ConfigError(flag + ": " + err.what());
     }

@@ -42,6 +42,7 @@ struct ZeroConfig {
   std::string init_model;  // empty: generation 0 has fresh weights
   bool aux_heads = false;  // generation 0 of a new run gets ownership and score heads
   int global_pool = 0;     // the nets pool globally every this many blocks (0: as they are)
+  std::string features;    // Go: the feature set the nets read (empty: as they are)
   std::int64_t seed = 1;
   // self-play
   int games = 20;
@@ -99,6 +100,12 @@ void add_selfplay(Options& o, ZeroConfig& c) {
         "whose newest net has none gets a next generation that is the same net with it added "
         "(zero maps: the same play until training moves them); 0: the nets stay as they are",
         0, 64);
+  o.add("features", &c.features,
+        "Go: the input feature set of the nets (alphazero: 17 planes of stones and colour; "
+        "alphazero-liberties: 24, those and chains in atari, of 2 and 3 liberties, and the ko "
+        "point): generation 0 of a new run reads it, and a resumed run whose newest net reads "
+        "the AlphaZero planes gets a next generation that is the same net reading the wider "
+        "set (zero weights on the new planes: the same play until training moves them)");
   o.add("games", &c.games, "Self-play games", 1, 10'000'000);
   o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
   o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
@@ -156,26 +163,86 @@ std::unique_ptr<selfplay::Store> open_run(const ZeroConfig& c) {
   return cli::open_run(c.db, c.game);
 }
 
-// Writes the next generation: `from`'s net with global pooling added (zero
-// maps, so the same play), promoted, and its optimizer's moments carried
-// over (zero for the new maps) so that training goes on as it would have.
-template <Game S>
-void add_global_pooling(selfplay::Store& store, const ZeroConfig& c, const S& start,
-                        const LoadedModel& from) {
-  const auto net = nn::with_global_pooling(*from.net.net, c.global_pool);
-  std::optional<nn::Optimizer> opt;
-  if (from.net.optimizer) {
-    opt.emplace(from.net.optimizer->config, *net);
-    std::copy(from.net.optimizer->state.begin(), from.net.optimizer->state.end(),
-              opt->state().begin());  // the new maps' slots come last and stay zero
-    opt->set_steps(from.net.optimizer->steps);
+// What --features and --global-pool ask of a net that reads `net`: the
+// input planes to grow to (0: as they are) and the pooling period to add
+// (0: none). Throws ConfigError for what a net cannot grow by: another
+// game's sets, a set that does not keep the net's planes first, a change
+// of period.
+struct Growth {
+  int planes = 0;
+  int global_pool = 0;
+  bool any() const { return planes != 0 || global_pool != 0; }
+  std::string text() const {
+    std::string t;
+    if (planes) t += " input_planes=" + std::to_string(planes);
+    if (global_pool) t += " global_pool_every=" + std::to_string(global_pool);
+    return t.empty() ? t : t.substr(1);
   }
+};
+
+template <Game S>
+int planes_of_features(const ZeroConfig& c, const S& start) {
+  if (c.features.empty()) return 0;
+  if constexpr (std::is_same_v<S, go::State>) {
+    const auto f = go::features_named(c.features);
+    if (!f || *f == go::Features::kCompact)
+      throw ConfigError("features: '" + c.features +
+                        "' is not one of alphazero, alphazero-liberties");
+    return go::feature_planes(*f);
+  } else {
+    (void)start;
+    throw ConfigError("features: only Go has feature sets (this run is " + std::string(S::kName) +
+                      ")");
+  }
+}
+
+template <Game S>
+Growth growth_for(const ZeroConfig& c, const S& start, const nn::NetConfig& net) {
+  Growth g;
+  if (const int planes = planes_of_features(c, start); planes && planes != net.input_planes) {
+    // Only a set that keeps the net's planes first can be grown into (the
+    // AlphaZero planes into those and liberties).
+    const bool grows = planes > net.input_planes && encodes_planes(start, net.input_planes) &&
+                       net.input_planes == go::feature_planes(go::Features::kAlphaZero) &&
+                       planes == go::feature_planes(go::Features::kAlphaZeroLiberties);
+    if (!grows)
+      throw ConfigError("features: a net of " + std::to_string(net.input_planes) +
+                        " input planes cannot grow into '" + c.features + "'");
+    g.planes = planes;
+  }
+  if (c.global_pool && net.global_pool_every != c.global_pool) {
+    if (net.global_pool_every != 0)
+      throw ConfigError("global-pool: this run's nets pool every " +
+                        std::to_string(net.global_pool_every) +
+                        " blocks; a run does not change its period");
+    g.global_pool = c.global_pool;
+  }
+  return g;
+}
+
+std::unique_ptr<nn::PolicyValueNet<float>> grown(const nn::PolicyValueNet<float>& net,
+                                                 const Growth& g) {
+  auto out = std::make_unique<nn::PolicyValueNet<float>>(net);
+  if (g.planes) out = nn::with_input_planes(*out, g.planes);
+  if (g.global_pool) out = nn::with_global_pooling(*out, g.global_pool);
+  return out;
+}
+
+// Writes the next generation: `from`'s net grown (new planes and pooling
+// maps with zero weights, so the same play), promoted, with its
+// optimizer's moments carried over (zero for what is new) so that training
+// goes on as it would have.
+template <Game S>
+void write_grown(selfplay::Store& store, const ZeroConfig& c, const S& start,
+                 const LoadedModel& from, const Growth& g) {
+  const auto net = grown(*from.net.net, g);
+  std::optional<nn::Optimizer> opt;
+  if (from.net.optimizer) opt.emplace(from.net.restore_optimizer_for(*net));
   const int generation = next_generation(store);
   write_model(store, *net, opt ? &*opt : nullptr, generation, c.db, start, true,
-              "global_pool_every=" + std::to_string(c.global_pool) + " added to generation " +
-                  std::to_string(from.row.generation));
-  std::printf("global pooling every %d blocks added: generation %d -> %d (the same outputs)\n",
-              c.global_pool, from.row.generation, generation);
+              g.text() + " added to generation " + std::to_string(from.row.generation));
+  std::printf("%s added: generation %d -> %d (the same outputs)\n", g.text().c_str(),
+              from.row.generation, generation);
 }
 
 // The best usable model, making generation 0 on a new run (fresh weights,
@@ -194,18 +261,17 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
                         " is not the net this run's generation 0 was copied from");
     auto best = newest_usable(store, start, true);
     if (!best) throw nn::NnError("no promoted generation of this run has a usable weight file");
-    const int every = best->net.net->config().global_pool_every;
-    if (c.global_pool == 0 || every == c.global_pool) return std::move(*best);
-    if (every != 0)
-      throw ConfigError("global-pool: this run's nets pool every " + std::to_string(every) +
-                        " blocks; a run does not change its period");
-    const RunLock lock(c.db);  // one worker adds the generation, the others load it
-    auto again = newest_usable(store, start, true);
-    if (again && again->net.net->config().global_pool_every == 0)
-      add_global_pooling(store, c, start, *again);
-    auto pooled = newest_usable(store, start, true);
-    if (!pooled) throw nn::NnError("no promoted generation of this run has a usable weight file");
-    return std::move(*pooled);
+    if (!growth_for(c, start, best->net.net->config()).any()) return std::move(*best);
+    {
+      const RunLock lock(c.db);  // one worker adds the generation, the others load it
+      auto again = newest_usable(store, start, true);
+      if (!again) throw nn::NnError("no promoted generation of this run has a usable weight file");
+      if (const Growth g = growth_for(c, start, again->net.net->config()); g.any())
+        write_grown(store, c, start, *again, g);
+    }
+    auto now = newest_usable(store, start, true);
+    if (!now) throw nn::NnError("no promoted generation of this run has a usable weight file");
+    return std::move(*now);
   }
   // Workers started at once on a new run would each make a generation 0;
   // the first to hold the lock makes it, the others load it.
@@ -213,9 +279,7 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
   if (store.best_model()) return best_or_new(store, c, start);
   if (!init_digest.empty()) {
     nn::LoadedNet init = nn::load_net(c.init_model);
-    const PlaneShape p = start.plane_shape();
-    nn::check_compatible(init, c.init_model, p.planes, p.height, p.width, start.num_actions(),
-                         tag_of(start));
+    check_net_for(init, c.init_model, start);
     std::string how = "initial: copy of " + c.init_model + " sha256=" + init_digest;
     // A supervised policy trained before its value head was frozen has a
     // head of all but zero weights: it answers a constant and does not learn.
@@ -234,17 +298,15 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
       init.net = nn::with_aux_heads(*init.net, rng);
       how += " aux_heads=added";
     }
-    if (c.global_pool && init.net->config().global_pool_every != c.global_pool) {
-      if (init.net->config().global_pool_every)
-        throw ConfigError("global-pool: " + c.init_model + " pools every " +
-                          std::to_string(init.net->config().global_pool_every) + " blocks");
-      init.net = nn::with_global_pooling(*init.net, c.global_pool);
-      how += " global_pool_every=" + std::to_string(c.global_pool) + " added";
+    if (const Growth g = growth_for(c, start, init.net->config()); g.any()) {
+      init.net = grown(*init.net, g);
+      how += " " + g.text() + " added";
     }
     write_model(store, *init.net, nullptr, 0, c.db, start, true, how);
   } else {
     Rng rng(static_cast<std::uint64_t>(c.seed));
     nn::NetConfig config = net_config_of(start, c.preset);
+    if (const int planes = planes_of_features(c, start)) config.input_planes = planes;
     config.aux_heads = c.aux_heads ? 1 : 0;
     config.global_pool_every = c.global_pool;
     nn::validate(config);  // a period longer than the preset's tower is refused by name
@@ -252,6 +314,7 @@ LoadedModel best_or_new(selfplay::Store& store, const ZeroConfig& c, const S& st
     net.init(rng);
     std::string how = c.aux_heads ? "initial aux_heads=1" : "initial";
     if (c.global_pool) how += " global_pool_every=" + std::to_string(c.global_pool);
+    if (!c.features.empty()) how += " features=" + c.features;
     write_model(store, net, nullptr, 0, c.db, start, true, how);
   }
   return load_model(store, *store.best_model(), start);

@@ -32,12 +32,30 @@ namespace arbor::cli {
 // The games of the Zero cycle (a net over planes, self-play, a run's store).
 using ZeroGames = Games<tictactoe::State, go::State, gomoku::State>;
 
+// What a net's planes mean: the game, the planes (the feature set, for a
+// game of several), the board and the actions ("go 17x9x9 82").
 template <Game S>
-std::string tag_of(const S& s) {
+std::string tag_of(const S& s, int planes) {
   const PlaneShape p = s.plane_shape();
   std::ostringstream os;
-  os << S::kName << " " << p.planes << "x" << p.height << "x" << p.width << " " << s.num_actions();
+  os << S::kName << " " << planes << "x" << p.height << "x" << p.width << " " << s.num_actions();
   return os.str();
+}
+template <Game S>
+std::string tag_of(const S& s) {
+  return tag_of(s, s.plane_shape().planes);
+}
+
+// Throws NnError unless the net reads one of s's game's feature sets on its
+// board and answers its actions (nn::check_compatible, which names what
+// differs; a net of a set the game does not encode is told the state's).
+template <Game S>
+void check_net_for(const nn::LoadedNet& net, const std::string& source, const S& s) {
+  const int planes = net.net->config().input_planes;
+  const PlaneShape p = s.plane_shape();
+  const int expected = encodes_planes(s, planes) ? planes : p.planes;
+  nn::check_compatible(net, source, expected, p.height, p.width, s.num_actions(),
+                       tag_of(s, expected));
 }
 
 // What a fast rollout policy's weights mean (Go's move features on one
@@ -148,7 +166,7 @@ selfplay::ModelRow write_model(selfplay::Store& store, const nn::PolicyValueNet<
   std::snprintf(name, sizeof name, "%s-%04d.arbnn", role == "zero" ? "gen" : role.c_str(),
                 generation);
   const std::string path = (std::filesystem::path(dir) / name).string();
-  nn::save_net(path, net, tag_of(start), opt);
+  nn::save_net(path, net, tag_of(start, net.config().input_planes), opt);
   const std::string bytes = file_bytes(path);
   selfplay::ModelRow row{0, generation, path, sha256_hex(bytes), metrics, promoted, role};
   // A server's workers share no file system with the trainer: the net
@@ -225,8 +243,7 @@ template <Game S>
 LoadedModel load_model(selfplay::Store& store, const selfplay::ModelRow& row, const S& start) {
   const std::string path = model_file(store, row);
   nn::LoadedNet net = nn::load_net(path);
-  const PlaneShape p = start.plane_shape();
-  nn::check_compatible(net, path, p.planes, p.height, p.width, start.num_actions(), tag_of(start));
+  check_net_for(net, path, start);
   return {row, std::move(net)};
 }
 

@@ -156,10 +156,14 @@ class BatchingEvaluator {
   Returns evaluate(const S& state, const ActionList& actions, std::span<float> priors, Rng& rng) {
     // Per-thread scratch, sized once: no allocation per evaluation.
     thread_local std::vector<float> planes, moved, logits;
-    const PlaneShape shape = state.plane_shape();
+    // The planes of the net's own feature set, whatever the state's.
+    const PlaneShape own = state.plane_shape();
+    const PlaneShape shape =
+        plane_shape_for(state, queue_->backend().input_size() / (own.height * own.width));
+    ARBOR_CHECK_EQ(shape.size(), queue_->backend().input_size());
     planes.resize(static_cast<std::size_t>(shape.size()));
     logits.resize(static_cast<std::size_t>(state.num_actions()));
-    state.encode(planes);
+    encode_for(state, shape.planes, planes);
     std::uint64_t key = 0;
     float v = 0;
     if (cache_ && !priors.empty()) {

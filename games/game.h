@@ -73,6 +73,40 @@ concept Game = std::copyable<S> &&
   { cs.to_string() } -> std::same_as<std::string>;
 };
 
+// A game whose positions encode for nets of several feature sets (Go: the
+// AlphaZero planes, or those and liberties), told apart by their plane
+// counts. A net reads the set of its own input planes, whatever the state
+// was made with, so one game can be played by nets of different sets.
+template <class S>
+concept MultiFeatureGame = requires(const S& cs, int planes, std::span<float> out) {
+  { cs.encodes(planes) } -> std::same_as<bool>;
+  { cs.encode_as(planes, out) } -> std::same_as<void>;
+};
+
+// Whether a net of `planes` input planes can read positions of s's game.
+template <Game S>
+bool encodes_planes(const S& s, int planes) {
+  if constexpr (MultiFeatureGame<S>)
+    return s.encodes(planes);
+  else
+    return planes == s.plane_shape().planes;
+}
+// s's plane shape for a net of `planes` planes (encodes_planes holds).
+template <Game S>
+PlaneShape plane_shape_for(const S& s, int planes) {
+  PlaneShape shape = s.plane_shape();
+  shape.planes = planes;
+  return shape;
+}
+// Encodes s for a net of `planes` planes (encodes_planes holds).
+template <Game S>
+void encode_for(const S& s, int planes, std::span<float> out) {
+  if constexpr (MultiFeatureGame<S>)
+    s.encode_as(planes, out);
+  else
+    s.encode(out);
+}
+
 // Trivial observation and determinization for perfect-information games:
 // a player sees the whole state, so the only consistent deal is the state.
 template <class S>

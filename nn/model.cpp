@@ -597,8 +597,28 @@ std::unique_ptr<PolicyValueNet<T>> with_global_pooling(const PolicyValueNet<T>& 
   return out;
 }
 
+template <class T>
+std::unique_ptr<PolicyValueNet<T>> with_input_planes(const PolicyValueNet<T>& net, int planes) {
+  NetConfig config = net.config();
+  const int old_planes = config.input_planes;
+  ARBOR_CHECK_GT(planes, old_planes);
+  config.input_planes = planes;
+  auto out = std::make_unique<PolicyValueNet<T>>(config);
+  for (const Tensor<T>& t : net.tensors()) {
+    Tensor<T>& to = out->tensor(t.name);
+    // The stem's [out][in][3][3] keeps its kernels on the old planes.
+    ARBOR_CHECK(embed_rows(t.value, t.shape, to.value, to.shape));
+  }
+  out->weights_changed();
+  return out;
+}
+
 template class PolicyValueNet<float>;
 template class PolicyValueNet<double>;
+template std::unique_ptr<PolicyValueNet<float>> with_input_planes(const PolicyValueNet<float>&,
+                                                                  int);
+template std::unique_ptr<PolicyValueNet<double>> with_input_planes(const PolicyValueNet<double>&,
+                                                                   int);
 template std::unique_ptr<PolicyValueNet<float>> with_global_pooling(const PolicyValueNet<float>&,
                                                                     int);
 template std::unique_ptr<PolicyValueNet<double>> with_global_pooling(const PolicyValueNet<double>&,

@@ -174,6 +174,14 @@ std::unique_ptr<PolicyValueNet<T>> with_aux_heads(const PolicyValueNet<T>& net, 
 template <class T>
 std::unique_ptr<PolicyValueNet<T>> with_global_pooling(const PolicyValueNet<T>& net, int every);
 
+// The same net reading `planes` input planes (more than it reads now): the
+// stem's weights on its first planes copied, zero on the new ones (so its
+// outputs are the net's own for any values there until training moves
+// them), every other tensor copied. A net grows into a feature set that
+// keeps its planes first and adds others.
+template <class T>
+std::unique_ptr<PolicyValueNet<T>> with_input_planes(const PolicyValueNet<T>& net, int planes);
+
 extern template class PolicyValueNet<float>;
 extern template class PolicyValueNet<double>;
 

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace arbor::nn {
@@ -323,6 +324,32 @@ Optimizer LoadedNet::restore_optimizer(const OptimizerConfig& config) const {
                   " state; it cannot continue as " + to_string(config.kind));
   Optimizer opt(config, *net);
   opt.state() = optimizer->state;
+  opt.set_steps(optimizer->steps);
+  return opt;
+}
+
+Optimizer LoadedNet::restore_optimizer_for(const PolicyValueNet<float>& grown) const {
+  if (!optimizer) throw NnError("the weight file carries no optimizer state");
+  Optimizer opt(optimizer->config, grown);
+  const auto k = static_cast<std::size_t>(opt.moments_per_tensor());
+  std::map<std::string, std::pair<std::size_t, const Tensor<float>*>> old;
+  std::size_t slot = 0;
+  for (const Tensor<float>& t : net->tensors())
+    if (t.trainable()) {
+      old[t.name] = {slot, &t};
+      slot += k;
+    }
+  slot = 0;
+  for (const Tensor<float>& t : grown.tensors()) {
+    if (!t.trainable()) continue;
+    if (const auto it = old.find(t.name); it != old.end())
+      for (std::size_t m = 0; m < k; ++m)
+        if (!embed_rows(optimizer->state[it->second.first + m], it->second.second->shape,
+                        opt.state()[slot + m], t.shape))
+          throw NnError("tensor '" + t.name + "' " + shape_text(t.shape) + " did not grow from " +
+                        shape_text(it->second.second->shape));
+    slot += k;
+  }
   opt.set_steps(optimizer->steps);
   return opt;
 }

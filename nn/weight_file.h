@@ -41,6 +41,11 @@ struct LoadedNet {
   // the saved moments and step count. Throws NnError if the file carried no
   // state or state of another kind.
   Optimizer restore_optimizer(const OptimizerConfig& config) const;
+  // The saved optimizer (its own config) for `grown`, a net grown from this
+  // one (with_input_planes, with_global_pooling): every tensor's moments
+  // as they were, a widened stem's on its old planes, zero for what is new.
+  // Throws NnError without saved state or for a net not grown from this.
+  Optimizer restore_optimizer_for(const PolicyValueNet<float>& grown) const;
 };
 
 // Writes atomically (a temporary file renamed over the target), so a crash

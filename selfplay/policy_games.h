@@ -32,9 +32,10 @@ void policy_candidates(const S& s, ActionList& out) {
 template <Game S>
 Action sample_policy_move(const S& s, nn::InferenceNet& net, Rng& rng, float temperature = 1.0f) {
   thread_local std::vector<float> planes, logits;
-  planes.resize(static_cast<std::size_t>(s.plane_shape().size()));
+  const int count = net.config().input_planes;  // the net's feature set
+  planes.resize(static_cast<std::size_t>(net.input_size()));
   logits.resize(static_cast<std::size_t>(s.num_actions()));
-  s.encode(planes);
+  encode_for(s, count, planes);
   float value = 0;
   net.evaluate(planes.data(), 1, logits.data(), &value);
   ActionList moves;
@@ -101,7 +102,7 @@ void reinforce_batch(const S& start, const std::vector<PolicyGame>& games,
     const float z = games[g].returns[static_cast<std::size_t>(player[g])] - baseline;
     for (Action a : games[g].moves) {
       if (s.to_move() == player[g]) {
-        s.encode(planes);
+        encode_for(s, net.input_planes, planes);
         std::copy(planes.begin(), planes.end(),
                   batch.inputs.begin() + static_cast<std::ptrdiff_t>(row) * net.input_size());
         const auto base = static_cast<std::size_t>(row) * static_cast<std::size_t>(net.num_actions);

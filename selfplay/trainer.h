@@ -78,8 +78,8 @@ void fill_batch(const S& start, const std::vector<StoredSample>& samples, bool a
   std::vector<float> planes(static_cast<std::size_t>(net.input_size())), moved(planes.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const S s = replay(start, samples[i].moves);
-    const PlaneShape shape = s.plane_shape();
-    s.encode(planes);
+    const PlaneShape shape = plane_shape_for(s, net.input_planes);  // the net's feature set
+    encode_for(s, net.input_planes, planes);
     int sym = 0;
     if (augment && s.num_symmetries() == kDihedralCount && shape.height == shape.width)
       sym = static_cast<int>(rng.uniform(kDihedralCount));

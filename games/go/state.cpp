@@ -25,7 +25,46 @@ Rules default_rules(int size) {
   return r;
 }
 
-int feature_planes(Features f) { return f == Features::kAlphaZero ? 17 : 14; }
+int feature_planes(Features f) {
+  switch (f) {
+    case Features::kAlphaZero:
+      return 17;
+    case Features::kCompact:
+      return 14;
+    case Features::kAlphaZeroLiberties:
+      return 24;
+  }
+  return 0;
+}
+
+namespace {
+constexpr Features kAllFeatures[] = {Features::kAlphaZero, Features::kCompact,
+                                     Features::kAlphaZeroLiberties};
+}  // namespace
+
+std::optional<Features> features_for_planes(int planes) {
+  for (Features f : kAllFeatures)
+    if (feature_planes(f) == planes) return f;
+  return std::nullopt;
+}
+
+std::string_view feature_name(Features f) {
+  switch (f) {
+    case Features::kAlphaZero:
+      return "alphazero";
+    case Features::kCompact:
+      return "compact";
+    case Features::kAlphaZeroLiberties:
+      return "alphazero-liberties";
+  }
+  return "";
+}
+
+std::optional<Features> features_named(std::string_view name) {
+  for (Features f : kAllFeatures)
+    if (feature_name(f) == name) return f;
+  return std::nullopt;
+}
 
 State::State(int size, const Rules& rules, Features features)
     : board_(size), rules_(rules), features_(features) {
@@ -208,12 +247,14 @@ std::uint64_t State::compute_hash() const {
   return hash() ^ board_.stones_hash() ^ h;
 }
 
-void State::encode(std::span<float> planes) const {
+void State::encode_as(int count, std::span<float> planes) const {
   const int n = size() * size();
-  ARBOR_CHECK_EQ(static_cast<int>(planes.size()), plane_shape().size());
+  const std::optional<Features> features = features_for_planes(count);
+  ARBOR_CHECK(features.has_value());
+  ARBOR_CHECK_EQ(static_cast<int>(planes.size()), count * n);
   const Color me = to_move_, them = opponent(to_move_);
   const float black_to_move = to_move_ == kBlack ? 1.0f : 0.0f;
-  if (features_ == Features::kAlphaZero) {
+  if (*features != Features::kCompact) {
     for (int t = 0; t < kHistory; ++t) {
       const auto& past = past_[static_cast<std::size_t>(t)];
       for (int i = 0; i < n; ++i) {
@@ -223,6 +264,23 @@ void State::encode(std::span<float> planes) const {
       }
     }
     std::fill_n(planes.begin() + 2 * kHistory * n, n, black_to_move);
+    if (*features == Features::kAlphaZero) return;
+    constexpr int kLiberties = 2 * kHistory + 1;  // the first plane after kAlphaZero's
+    std::fill(planes.begin() + kLiberties * n, planes.end(), 0.0f);
+    std::array<std::int16_t, kMaxPoints> libs_at_head;
+    libs_at_head.fill(-1);
+    for (int i = 0; i < n; ++i) {
+      const Point p = board_.point(i / size(), i % size());
+      const Color c = board_.at(p);
+      if (c == kEmpty) continue;
+      std::int16_t& libs = libs_at_head[board_.chain_head(p)];
+      if (libs < 0) libs = static_cast<std::int16_t>(board_.liberties(p));
+      if (libs <= 3)
+        planes[static_cast<std::size_t>((kLiberties + (c == me ? 0 : 3) + libs - 1) * n + i)] =
+            1.0f;
+    }
+    if (board_.ko_point() != kNoPoint && board_.ko_color() == me)
+      planes[static_cast<std::size_t>((kLiberties + 6) * n + action_of(board_.ko_point()))] = 1.0f;
     return;
   }
   std::fill(planes.begin(), planes.end(), 0.0f);

@@ -16,6 +16,7 @@
 #include <bitset>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "games/game.h"
@@ -36,8 +37,20 @@ Rules default_rules(int size);
 enum class Features : std::int8_t {
   kAlphaZero,  // 17 planes: 8 positions of own and opponent stones, colour to move
   kCompact,    // 14 planes: stones, empty, liberties 1/2/3+, ko, last two moves, edge, colour
+  // 24 planes: kAlphaZero's 17, then the mover's stones in chains of exactly
+  // 1, 2 and 3 liberties, the opponent's alike, and the point simple ko
+  // forbids the mover. Liberties are what a small net reads worst from
+  // stones alone (a long chain's count is a whole-board fact), and what
+  // tactics turn on; the first 17 planes are kAlphaZero's, so a net of
+  // those grows into this set with zero weights on the new planes.
+  kAlphaZeroLiberties,
 };
 int feature_planes(Features f);
+// The set a net of `planes` input planes reads (every set's count differs).
+std::optional<Features> features_for_planes(int planes);
+// "alphazero", "compact", "alphazero-liberties"; and back (nullopt: unknown).
+std::string_view feature_name(Features f);
+std::optional<Features> features_named(std::string_view name);
 
 struct Move {
   Point point;  // kNoPoint for pass
@@ -72,7 +85,11 @@ class State : public PerfectInformation<State> {
   std::uint64_t compute_hash() const;
   int num_actions() const { return size() * size() + 1; }
   PlaneShape plane_shape() const { return {feature_planes(features_), size(), size()}; }
-  void encode(std::span<float> planes) const;
+  void encode(std::span<float> planes) const { encode_as(feature_planes(features_), planes); }
+  // The Game concept's multi-feature encoding: a position encodes for a net
+  // of any feature set (features_for_planes), whatever its own.
+  bool encodes(int planes) const { return features_for_planes(planes).has_value(); }
+  void encode_as(int planes, std::span<float> out) const;
   int num_symmetries() const { return 8; }
   Action symmetry_action(int sym, Action a) const;
   State transformed(int sym) const;
@@ -109,6 +126,7 @@ class State : public PerfectInformation<State> {
   const Rules& rules() const { return rules_; }
   void set_komi(float komi) { rules_.komi = komi; }
   Features features() const { return features_; }
+  void set_features(Features f) { features_ = f; }
   Color color_to_move() const { return to_move_; }
   int ply() const { return ply_; }
   int passes() const { return passes_; }

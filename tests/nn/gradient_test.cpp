@@ -291,6 +291,41 @@ TEST(NetGradient, AddingGlobalPoolingKeepsTheOutputsAndTrainingMovesTheMaps) {
   EXPECT_GT(norm, 1e-12);
 }
 
+TEST(NetGradient, AWiderInputKeepsTheOutputsWhateverTheNewPlanesHold) {
+  const NetConfig c = tiny_config();
+  Rng rng(12);
+  PolicyValueNet<double> net(c);
+  net.init(rng);
+  const auto wide = with_input_planes(net, c.input_planes + 2);
+  EXPECT_EQ(wide->config().input_planes, c.input_planes + 2);
+  const int n = 2, area = c.area();
+  const Targets t = random_targets(c, n, rng);
+  // The same first planes of each sample, anything on the two new ones.
+  std::vector<double> inputs;
+  for (int s = 0; s < n; ++s) {
+    const auto from = t.inputs.begin() + static_cast<std::ptrdiff_t>(s) * c.input_size();
+    inputs.insert(inputs.end(), from, from + c.input_size());
+    for (int i = 0; i < 2 * area; ++i) inputs.push_back(rng.uniform_double() * 4 - 2);
+  }
+  std::vector<double> l1(static_cast<std::size_t>(n) * c.num_actions), v1(n), l2(l1.size()), v2(n);
+  net.forward(t.inputs, n, l1, v1, false);
+  wide->forward(inputs, n, l2, v2, false);
+  for (std::size_t i = 0; i < l1.size(); ++i) EXPECT_NEAR(l1[i], l2[i], 1e-12) << i;
+  for (int s = 0; s < n; ++s) EXPECT_NEAR(v1[s], v2[s], 1e-12);
+  // And the new planes' weights learn: their gradient is not zero.
+  std::vector<double> dl(l2.size()), dv(n);
+  wide->forward(inputs, n, l2, v2, true);
+  policy_value_loss<double>(l2, v2, t.pi, t.z, t.legal, n, c.num_actions, dl, dv);
+  wide->zero_grad();
+  wide->backward(dl, dv);
+  const auto& stem = wide->tensor("stem.conv.weight");
+  double new_planes = 0;
+  for (int o = 0; o < c.channels; ++o)
+    for (int k = c.input_planes * 9; k < (c.input_planes + 2) * 9; ++k)
+      new_planes += std::abs(stem.grad[static_cast<std::size_t>(o * (c.input_planes + 2) * 9 + k)]);
+  EXPECT_GT(new_planes, 1e-9);
+}
+
 TEST(NetGradient, LossGradientByLogitsIsSoftmaxMinusTarget) {
   // One position, three actions, the middle one illegal: p = softmax over {0, 2}.
   const std::vector<double> logits{1.0, 5.0, 2.0}, values{0.5};

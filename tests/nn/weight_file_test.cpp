@@ -163,6 +163,53 @@ TEST(WeightFile, GlobalPoolingRoundTripsAndAClaimBeyondTheTowerIsRefused) {
       << expect_error(reseal(bad));
 }
 
+TEST(WeightFile, AGrownNetContinuesItsOptimizerOnTheOldWeightsAndStartsTheNewAtZero) {
+  const NetConfig c = small_config();
+  Rng rng(10);
+  PolicyValueNet<float> net(c);
+  net.init(rng);
+  OptimizerConfig oc;
+  oc.kind = OptimizerKind::kAdam;
+  Optimizer opt(oc, net);
+  const TrainingBatch batch = random_batch(c, 4, rng);
+  for (int i = 0; i < 3; ++i) train_step(net, opt, batch, 1e-4);
+  const LoadedNet loaded = parse_net(serialize_net(net, "test 5x5", &opt), "trained.arbnn");
+  const auto wider = with_input_planes(*loaded.net, c.input_planes + 3);
+  const auto grown = with_global_pooling(*wider, 1);
+  const Optimizer carried = loaded.restore_optimizer_for(*grown);
+  EXPECT_EQ(carried.steps(), opt.steps());
+  // Slots follow the trainable tensors in order, two moments each.
+  std::size_t old_slot = 0, slot = 0;
+  for (const auto& t : grown->tensors()) {
+    if (!t.trainable()) continue;
+    for (int m = 0; m < 2; ++m, ++slot) {
+      const auto& moment = carried.state()[slot];
+      if (t.name.ends_with(".gpool.weight")) {
+        for (float v : moment) ASSERT_EQ(v, 0.0f) << t.name;
+        continue;
+      }
+      const auto& before = opt.state()[old_slot + m];
+      if (t.name == "stem.conv.weight") {
+        // [out][in][3][3]: the old planes' moments first in each row, zero after.
+        const std::size_t in = static_cast<std::size_t>(c.input_planes) * 9, out = in + 27;
+        for (int o = 0; o < c.channels; ++o)
+          for (std::size_t k = 0; k < out; ++k)
+            ASSERT_EQ(moment[o * out + k], k < in ? before[o * in + k] : 0.0f) << o << " " << k;
+      } else {
+        ASSERT_EQ(moment, before) << t.name;
+      }
+    }
+    if (!t.name.ends_with(".gpool.weight")) old_slot += 2;
+  }
+  EXPECT_EQ(old_slot, opt.state().size());
+  EXPECT_EQ(slot, carried.state().size());
+  // A net that did not grow from this one is refused by name.
+  NetConfig other = c;
+  other.channels = 4;
+  PolicyValueNet<float> stranger(other);
+  EXPECT_THROW(loaded.restore_optimizer_for(stranger), NnError);
+}
+
 TEST(WeightFile, OptimizerStateResumesTrainingExactly) {
   const NetConfig c = small_config();
   for (const OptimizerKind kind : {OptimizerKind::kSgd, OptimizerKind::kAdam}) {

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <regex>
 
 #include "engine/batching_evaluator.h"
 #include "engine/mcts.h"
@@ -321,7 +322,8 @@ TEST(Loop, GlobalPoolingIsAddedToAResumedRunAsTheSameNetThenTrained) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = loop({"--global-pool", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("global pooling every 2 blocks added: generation 1 -> 2"), std::string::npos)
+  EXPECT_NE(r.out.find("global_pool_every=2 added: generation 1 -> 2 (the same outputs)"),
+            std::string::npos)
       << r.out;
   const auto models = open_store(db, false)->models();
   ASSERT_EQ(models.size(), 4u);
@@ -361,6 +363,73 @@ TEST(Loop, GlobalPoolingIsAddedToAResumedRunAsTheSameNetThenTrained) {
   EXPECT_NE(fresh.exit_code, 0);
   EXPECT_NE(fresh.err.find("global_pool_every 5 is out of range [0, 4]"), std::string::npos)
       << fresh.err;
+}
+
+// A run that grows into the liberty features: the next generation reads 24
+// planes with the old ones' weights as they were, training moves the new
+// planes' weights, and the grown net plays through GTP from a state of the
+// AlphaZero set (the evaluator encodes the set its net reads).
+TEST(Loop, AResumedRunGrowsIntoTheLibertyFeaturesAndItsNetPlays) {
+  testing::TempDir dir;
+  const std::string db = dir.file("run.sqlite");
+  const auto loop = [&](std::vector<std::string> extra) {
+    std::vector<std::string> argv{ARBOR_BINARY,   "loop", "--db",           db,  "--game",    "go",
+                                  "--size",       "5",    "--iterations",   "1", "--games",   "4",
+                                  "--visits",     "8",    "--steps",        "4", "--batch",   "16",
+                                  "--gate-games", "0",    "--report-games", "0", "--threads", "1",
+                                  "--optimizer",  "adam", "--resign-value", "-1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::run_process(argv);
+  };
+  auto r = loop({});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = loop({"--features", "alphazero-liberties"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("input_planes=24 added: generation 1 -> 2"), std::string::npos) << r.out;
+  const auto models = open_store(db, false)->models();
+  ASSERT_EQ(models.size(), 4u);
+  const nn::LoadedNet before = nn::load_net(models[1].path), grown = nn::load_net(models[2].path),
+                      trained = nn::load_net(models[3].path);
+  EXPECT_EQ(grown.tag, "go 24x5x5 26");
+  EXPECT_EQ(trained.tag, "go 24x5x5 26");
+  ASSERT_EQ(trained.net->config().input_planes, 24);
+  const auto& old_stem = before.net->tensor("stem.conv.weight").value;
+  const auto& grown_stem = grown.net->tensor("stem.conv.weight").value;
+  const auto& trained_stem = trained.net->tensor("stem.conv.weight").value;
+  const int channels = before.net->config().channels;
+  double moved = 0;
+  for (int o = 0; o < channels; ++o)
+    for (int k = 0; k < 24 * 9; ++k) {
+      const auto at = static_cast<std::size_t>(o * 24 * 9 + k);
+      if (k < 17 * 9)
+        ASSERT_EQ(grown_stem[at], old_stem[static_cast<std::size_t>(o * 17 * 9 + k)]);
+      else
+        ASSERT_EQ(grown_stem[at], 0.0f);
+      if (k >= 17 * 9) moved += std::abs(trained_stem[at]);
+    }
+  EXPECT_GT(moved, 0.0);
+  // Again with the same flag: nothing more to grow.
+  r = loop({"--features", "alphazero-liberties"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("added: generation"), std::string::npos) << r.out;
+  EXPECT_EQ(open_store(db, false)->models().size(), 5u);
+  // A 24-plane net does not shrink back; only Go has feature sets.
+  r = loop({"--features", "alphazero"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a net of 24 input planes cannot grow into 'alphazero'"), std::string::npos)
+      << r.err;
+  const auto ttt = testing::run_process({ARBOR_BINARY, "loop", "--db", dir.file("t.sqlite"),
+                                         "--game", "tictactoe", "--iterations", "1", "--games", "2",
+                                         "--features", "alphazero-liberties"});
+  EXPECT_EQ(ttt.exit_code, 2);
+  EXPECT_NE(ttt.err.find("only Go has feature sets"), std::string::npos) << ttt.err;
+
+  const auto gtp = testing::run_process(
+      {ARBOR_BINARY, "gtp", "--model", models[3].path, "--playouts", "20", "--threads", "1"},
+      "boardsize 5\nplay b c3\ngenmove w\nquit\n");
+  EXPECT_EQ(gtp.exit_code, 0) << gtp.err;
+  EXPECT_TRUE(std::regex_search(gtp.out, std::regex(R"(^=\n\n=\n\n= ([A-E][1-5]|pass)\n)")))
+      << gtp.out << gtp.err;
 }
 
 // A warm start from a net whose value head has collapsed (as the shipped 9x9

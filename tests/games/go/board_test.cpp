@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <map>
 
@@ -189,6 +190,64 @@ TEST(GoFeatures, CompactPlanesCountLibertiesAndMarkKoAndLastMoves) {
   EXPECT_EQ(at(11, "C3"), 1.0f);  // the move before
   EXPECT_EQ(at(2, "C3"), 1.0f);   // empty
   EXPECT_EQ(at(13, "A1"), 0.0f);  // White to move
+}
+
+TEST(GoFeatures, TheLibertySetIsTheAlphaZeroPlanesThenChainsByLibertiesAndTheKo) {
+  // The compact test's position (the ko just taken at C3), its liberties
+  // counted by hand: White's D4, E3 and D2 have two each; Black's D3 one,
+  // A1 two, C4 and C2 three, B3 four. A state reads any set a net asks for.
+  go::State s(5);
+  for (const auto& [c, v] : std::vector<std::pair<go::Color, std::string>>{{kBlack, "C4"},
+                                                                           {kWhite, "D4"},
+                                                                           {kBlack, "B3"},
+                                                                           {kWhite, "E3"},
+                                                                           {kBlack, "C2"},
+                                                                           {kWhite, "D2"},
+                                                                           {kBlack, "A1"},
+                                                                           {kWhite, "C3"},
+                                                                           {kBlack, "D3"}})
+    s.play(c, vertex(s, v));
+  EXPECT_TRUE(s.encodes(17));
+  EXPECT_TRUE(s.encodes(24));
+  EXPECT_TRUE(s.encodes(14));
+  EXPECT_FALSE(s.encodes(18));
+  EXPECT_EQ(go::features_for_planes(24), go::Features::kAlphaZeroLiberties);
+  EXPECT_EQ(go::features_named("alphazero-liberties"), go::Features::kAlphaZeroLiberties);
+  std::vector<float> zero(17 * 25), wide(24 * 25);
+  s.encode(zero);  // the state's own set, AlphaZero's
+  s.encode_as(24, wide);
+  EXPECT_TRUE(std::equal(zero.begin(), zero.end(), wide.begin()));
+  auto at = [&](int plane, const char* v) {
+    return wide[static_cast<std::size_t>(plane * 25 + *s.parse_action(v))];
+  };
+  auto plane_sum = [&](int plane) {
+    float sum = 0;
+    for (int i = 0; i < 25; ++i) sum += wide[static_cast<std::size_t>(plane * 25 + i)];
+    return sum;
+  };
+  // White to move: planes 17-19 are White's chains of 1, 2, 3 liberties.
+  EXPECT_EQ(plane_sum(17), 0.0f);
+  EXPECT_EQ(plane_sum(18), 3.0f);
+  for (const char* v : {"D4", "E3", "D2"}) EXPECT_EQ(at(18, v), 1.0f) << v;
+  EXPECT_EQ(plane_sum(19), 0.0f);
+  // 20-22 Black's: D3 in atari, A1 with two, C4 and C2 with three; B3's four
+  // are in none.
+  EXPECT_EQ(plane_sum(20), 1.0f);
+  EXPECT_EQ(at(20, "D3"), 1.0f);
+  EXPECT_EQ(plane_sum(21), 1.0f);
+  EXPECT_EQ(at(21, "A1"), 1.0f);
+  EXPECT_EQ(plane_sum(22), 2.0f);
+  EXPECT_EQ(at(22, "C4"), 1.0f);
+  EXPECT_EQ(at(22, "C2"), 1.0f);
+  // 23: the point White may not retake.
+  EXPECT_EQ(plane_sum(23), 1.0f);
+  EXPECT_EQ(at(23, "C3"), 1.0f);
+  // A move later the ko is gone and the sides swap: Black's D3 is now the
+  // mover's chain in atari.
+  s.play(kWhite, vertex(s, "E4"));
+  s.encode_as(24, wide);
+  EXPECT_EQ(plane_sum(23), 0.0f);
+  EXPECT_EQ(at(17, "D3"), 1.0f);
 }
 
 TEST(GoOwnership, AGroupWithThreeEyesOwnsItsAreaInEveryPlayout) {

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-add_executable(arbor_microbench go_playout_bench.cpp nn_bench.cpp)
+add_executable(arbor_microbench go_playout_bench.cpp go_features_bench.cpp nn_bench.cpp)
 target_link_libraries(arbor_microbench PRIVATE arbor_games arbor_engine arbor_nn benchmark::benchmark
   benchmark::benchmark_main)
 

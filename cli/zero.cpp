@@ -103,9 +103,10 @@ void add_selfplay(Options& o, ZeroConfig& c) {
   o.add("features", &c.features,
         "Go: the input feature set of the nets (alphazero: 17 planes of stones and colour; "
         "alphazero-liberties: 24, those and chains in atari, of 2 and 3 liberties, and the ko "
-        "point): generation 0 of a new run reads it, and a resumed run whose newest net reads "
-        "the AlphaZero planes gets a next generation that is the same net reading the wider "
-        "set (zero weights on the new planes: the same play until training moves them)");
+        "point; alphazero-ladders: 26, those and the chains a ladder kills and the ataris that "
+        "start one): generation 0 of a new run reads it, and a resumed run whose newest net "
+        "reads a narrower set gets a next generation that is the same net reading the wider "
+        "one (zero weights on the new planes: the same play until training moves them)");
   o.add("games", &c.games, "Self-play games", 1, 10'000'000);
   o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
   o.add("visits", &c.visits, "Visits per move", 1, 1'000'000);
@@ -187,7 +188,7 @@ int planes_of_features(const ZeroConfig& c, const S& start) {
     const auto f = go::features_named(c.features);
     if (!f || *f == go::Features::kCompact)
       throw ConfigError("features: '" + c.features +
-                        "' is not one of alphazero, alphazero-liberties");
+                        "' is not one of alphazero, alphazero-liberties, alphazero-ladders");
     return go::feature_planes(*f);
   } else {
     (void)start;
@@ -201,10 +202,13 @@ Growth growth_for(const ZeroConfig& c, const S& start, const nn::NetConfig& net)
   Growth g;
   if (const int planes = planes_of_features(c, start); planes && planes != net.input_planes) {
     // Only a set that keeps the net's planes first can be grown into (the
-    // AlphaZero planes into those and liberties).
-    const bool grows = planes > net.input_planes && encodes_planes(start, net.input_planes) &&
-                       net.input_planes == go::feature_planes(go::Features::kAlphaZero) &&
-                       planes == go::feature_planes(go::Features::kAlphaZeroLiberties);
+    // AlphaZero planes into those and liberties, and those into ladders).
+    bool grows = false;
+    if constexpr (std::is_same_v<S, go::State>) {
+      const auto from = go::features_for_planes(net.input_planes);
+      const auto to = go::features_for_planes(planes);
+      grows = from && to && go::features_extend(*to, *from);
+    }
     if (!grows)
       throw ConfigError("features: a net of " + std::to_string(net.input_planes) +
                         " input planes cannot grow into '" + c.features + "'");

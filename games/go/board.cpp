@@ -281,6 +281,25 @@ int Board::liberties(Point p) const {
   return count;
 }
 
+int Board::liberty_points(Point p, std::span<Point> out) const {
+  ARBOR_DCHECK(is_stone(color_[p]));
+  std::bitset<kMaxPoints> seen;
+  int count = 0;
+  const int limit = static_cast<int>(out.size()) + 1;
+  const Point h = head_[p];
+  Point s = h;
+  do {
+    for_each_neighbor(s, [&](Point q) {
+      if (count >= limit || color_[q] != kEmpty || seen[static_cast<std::size_t>(q)]) return;
+      seen.set(static_cast<std::size_t>(q));
+      if (count < static_cast<int>(out.size())) out[static_cast<std::size_t>(count)] = q;
+      ++count;
+    });
+    s = next_[s];
+  } while (s != h && count < limit);
+  return count;
+}
+
 Point Board::atari_liberty(Point p) const {
   Point lib = kNoPoint;
   const Point h = head_[p];

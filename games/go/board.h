@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "core/fixed_vector.h"
@@ -74,6 +75,26 @@ class Board {
   bool in_atari(Point p) const { return liberties(p) == 1; }
   // The one liberty of a chain in atari, or kNoPoint.
   Point atari_liberty(Point p) const;
+  // The liberties of the chain at p into `out` (as many as fit); returns
+  // how many it has, counted no further than out.size() + 1.
+  int liberty_points(Point p, std::span<Point> out) const;
+  // f(stone) for every stone of the chain at p.
+  template <class F>
+  void for_each_stone(Point p, F f) const {
+    const Point h = head_[p];
+    Point s = h;
+    do {
+      f(s);
+      s = next_[s];
+    } while (s != h);
+  }
+  template <class F>
+  void for_each_neighbor(Point p, F f) const {
+    f(static_cast<Point>(p - stride_));
+    f(static_cast<Point>(p - 1));
+    f(static_cast<Point>(p + 1));
+    f(static_cast<Point>(p + stride_));
+  }
 
   std::uint64_t stones_hash() const { return hash_; }
   Point ko_point() const { return ko_point_; }
@@ -117,13 +138,6 @@ class Board {
   void rebuild();
   void merge(Point a, Point b);
   void remove_chain(Point p);
-  template <class F>
-  void for_each_neighbor(Point p, F f) const {
-    f(static_cast<Point>(p - stride_));
-    f(static_cast<Point>(p - 1));
-    f(static_cast<Point>(p + 1));
-    f(static_cast<Point>(p + stride_));
-  }
   void add_empty(Point p);
   void remove_empty(Point p);
 

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "core/check.h"
+#include "games/go/ladder.h"
 #include "games/symmetry.h"
 #include "games/zobrist.h"
 
@@ -33,13 +34,23 @@ int feature_planes(Features f) {
       return 14;
     case Features::kAlphaZeroLiberties:
       return 24;
+    case Features::kAlphaZeroLadders:
+      return 26;
   }
   return 0;
 }
 
+bool features_extend(Features wide, Features narrow) {
+  // The chain of sets, each the one before it and more planes.
+  const auto rank = [](Features f) {
+    return f == Features::kAlphaZero ? 0 : f == Features::kAlphaZeroLiberties ? 1 : 2;
+  };
+  return wide != Features::kCompact && narrow != Features::kCompact && rank(wide) > rank(narrow);
+}
+
 namespace {
 constexpr Features kAllFeatures[] = {Features::kAlphaZero, Features::kCompact,
-                                     Features::kAlphaZeroLiberties};
+                                     Features::kAlphaZeroLiberties, Features::kAlphaZeroLadders};
 }  // namespace
 
 std::optional<Features> features_for_planes(int planes) {
@@ -56,6 +67,8 @@ std::string_view feature_name(Features f) {
       return "compact";
     case Features::kAlphaZeroLiberties:
       return "alphazero-liberties";
+    case Features::kAlphaZeroLadders:
+      return "alphazero-ladders";
   }
   return "";
 }
@@ -281,6 +294,27 @@ void State::encode_as(int count, std::span<float> planes) const {
     }
     if (board_.ko_point() != kNoPoint && board_.ko_color() == me)
       planes[static_cast<std::size_t>((kLiberties + 6) * n + action_of(board_.ko_point()))] = 1.0f;
+    if (*features == Features::kAlphaZeroLiberties) return;
+    constexpr int kLadders = kLiberties + 7;
+    std::array<std::int8_t, kMaxPoints> dies;  // at chain heads: -1 unread, 0 lives, 1 dies
+    dies.fill(-1);
+    for (int i = 0; i < n; ++i) {
+      const Point p = board_.point(i / size(), i % size());
+      const Color c = board_.at(p);
+      if (c == kEmpty) continue;
+      const std::int16_t libs = libs_at_head[board_.chain_head(p)];
+      if (libs > 2) continue;
+      std::int8_t& verdict = dies[board_.chain_head(p)];
+      if (verdict < 0) {
+        Point first = kNoPoint;
+        verdict = libs == 1 ? dies_in_ladder_escaping(board_, p)
+                            : dies_in_ladder_attacked(board_, p, kLadderBudget, &first);
+        // The mover's atari that starts a ladder on an opponent chain.
+        if (verdict && libs == 2 && c == them && first != kNoPoint)
+          planes[static_cast<std::size_t>((kLadders + 1) * n + action_of(first))] = 1.0f;
+      }
+      if (verdict) planes[static_cast<std::size_t>(kLadders * n + i)] = 1.0f;
+    }
     return;
   }
   std::fill(planes.begin(), planes.end(), 0.0f);

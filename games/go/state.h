@@ -44,7 +44,16 @@ enum class Features : std::int8_t {
   // tactics turn on; the first 17 planes are kAlphaZero's, so a net of
   // those grows into this set with zero weights on the new planes.
   kAlphaZeroLiberties,
+  // 26 planes: kAlphaZeroLiberties' 24, then the stones of every chain a
+  // ladder kills (in atari with its owner to move, or with two liberties
+  // and the opponent to move: games/go/ladder.h), and the mover's ataris
+  // that start such a ladder. A ladder runs across the board, further than
+  // a small net's convolutions see.
+  kAlphaZeroLadders,
 };
+// Whether a net of set `narrow` grows into `wide`: wide's planes begin
+// with narrow's (AlphaZero, then liberties, then ladders).
+bool features_extend(Features wide, Features narrow);
 int feature_planes(Features f);
 // The set a net of `planes` input planes reads (every set's count differs).
 std::optional<Features> features_for_planes(int planes);

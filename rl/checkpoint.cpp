@@ -175,4 +175,14 @@ Checkpoint Checkpoint::load(const std::string& path) {
   return parse(s.str(), path);
 }
 
+void save(Checkpoint& c, const std::string& name, const Rng& rng) {
+  const auto s = rng.state();
+  c.put(name, std::span<const std::uint64_t>(s));
+}
+
+void restore(const Checkpoint& c, const std::string& name, Rng& rng) {
+  const auto s = c.words(name, 4);
+  rng.set_state({s[0], s[1], s[2], s[3]});
+}
+
 }  // namespace arbor::rl

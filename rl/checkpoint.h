@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
+
 namespace arbor::rl {
 
 class CheckpointError : public std::runtime_error {
@@ -54,5 +56,10 @@ class Checkpoint {
   std::map<std::string, Entry> entries_;
   std::string source_ = "checkpoint";
 };
+
+// A random stream's state under `name`; restore() throws CheckpointError
+// for a missing entry.
+void save(Checkpoint& c, const std::string& name, const Rng& rng);
+void restore(const Checkpoint& c, const std::string& name, Rng& rng);
 
 }  // namespace arbor::rl

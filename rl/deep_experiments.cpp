@@ -182,6 +182,25 @@ using PolicyGradientAlgorithm = PolicyGradientResult (*)(const PolicyGradientCon
                                                          const EnvMaker<DiscreteControlEnv>&,
                                                          std::uint64_t);
 
+// The agents that can stop and resume, run through once.
+PolicyGradientResult reinforce_run(const PolicyGradientConfig& c,
+                                   const EnvMaker<DiscreteControlEnv>& make_env,
+                                   std::uint64_t seed) {
+  return reinforce(c, make_env, seed);
+}
+PolicyGradientResult a2c_run(const PolicyGradientConfig& c,
+                             const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+  return a2c(c, make_env, seed);
+}
+PolicyGradientResult ppo_run(const PolicyGradientConfig& c,
+                             const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+  return ppo(c, make_env, seed);
+}
+PolicyGradientResult trpo_run(const PolicyGradientConfig& c,
+                              const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+  return trpo(c, make_env, seed);
+}
+
 SeedResult run_pg(PolicyGradientAlgorithm algorithm, const PolicyGradientConfig& cfg,
                   std::uint64_t seed) {
   PolicyGradientResult res = algorithm(cfg, cartpole, seed);
@@ -226,9 +245,9 @@ ExperimentReport reinforce_cartpole(const ExperimentConfig& c) {
       std::to_string(runs) + " seeds, 100 greedy episodes each.";
   r.chart = cartpole_chart("REINFORCE on CartPole-v1: greedy evaluation (10 episodes)");
   const Line a = run_seeds("REINFORCE with baseline", c, runs, 0, 2,
-                           [&](std::uint64_t s) { return run_pg(reinforce, with, s); });
+                           [&](std::uint64_t s) { return run_pg(reinforce_run, with, s); });
   const Line b = run_seeds("REINFORCE without baseline", c, runs, 1, 2,
-                           [&](std::uint64_t s) { return run_pg(reinforce, without, s); });
+                           [&](std::uint64_t s) { return run_pg(reinforce_run, without, s); });
   report(r, {a, b}, 475, 475, 500);
   return r;
 }
@@ -274,7 +293,7 @@ ExperimentReport a2c_cartpole(const ExperimentConfig& c) {
                          " with rl-zoo's settings (8 environments, 5 steps, gamma 0.99, no "
                          "entropy bonus, clip 0.5) but Adam 7e-4 for RMSprop, 300,000 steps "
                          "(rl-zoo: 500 at 500k)",
-                         a2c, cfg);
+                         a2c_run, cfg);
 }
 
 ExperimentReport a3c_cartpole(const ExperimentConfig& c) {
@@ -309,7 +328,7 @@ ExperimentReport ppo_cartpole(const ExperimentConfig& c) {
                          " (clipped surrogate, GAE) with rl-zoo's settings: 8 environments x 32 "
                          "steps, minibatch 256, 20 epochs, gamma 0.98, lambda 0.8, rate 1e-3 and "
                          "clip 0.2 falling linearly to 0, 100,000 steps (rl-zoo: 500 at 100k)",
-                         ppo, cfg);
+                         ppo_run, cfg);
 }
 
 ExperimentReport trpo_cartpole(const ExperimentConfig& c) {
@@ -327,7 +346,7 @@ ExperimentReport trpo_cartpole(const ExperimentConfig& c) {
                          "0.1), a 10-step backtracking line search, the critic by 20 Adam epochs "
                          "(1e-3, minibatch 128), gamma 0.99, lambda 0.98, 100,000 steps (rl-zoo: "
                          "500 at 100k)",
-                         trpo, cfg);
+                         trpo_run, cfg);
 }
 
 ExperimentReport ppo_pendulum(const ExperimentConfig& c) {

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "rl/checkpoint.h"
 #include "rl/space.h"
 
 namespace arbor::rl {
@@ -53,6 +54,15 @@ class Env {
   virtual StepResult<Observation> step(const Action& action) = 0;
   virtual const ObsSpace& observation_space() const = 0;
   virtual const ActSpace& action_space() const = 0;
+  // The whole state (the episode under way, the random stream) under
+  // `prefix`, so that an agent's run stops and resumes exactly; restore()
+  // puts it back. Throw CheckpointError for an environment without them.
+  virtual void save(Checkpoint& /*c*/, const std::string& /*prefix*/) const {
+    throw CheckpointError("this environment cannot be checkpointed");
+  }
+  virtual void restore(const Checkpoint& /*c*/, const std::string& /*prefix*/) {
+    throw CheckpointError("this environment cannot be checkpointed");
+  }
 };
 
 // Guards the episode protocol for environments: no step before reset or
@@ -64,6 +74,8 @@ class EpisodeGuard {
     if (!live_) throw std::logic_error("step() before reset() or after the episode ended");
   }
   void ended(bool done) { live_ = live_ && !done; }
+  bool live() const { return live_; }
+  void set_live(bool live) { live_ = live; }
 
  private:
   bool live_ = false;
@@ -86,6 +98,8 @@ class Wrapper : public Env<typename E::ObservationSpace, typename E::ActionSpace
     return env_.observation_space();
   }
   const typename E::ActionSpace& action_space() const override { return env_.action_space(); }
+  void save(Checkpoint& c, const std::string& prefix) const override { env_.save(c, prefix); }
+  void restore(const Checkpoint& c, const std::string& prefix) override { env_.restore(c, prefix); }
   E& inner() { return env_; }
   const E& inner() const { return env_; }
 
@@ -110,6 +124,14 @@ class TimeLimit : public Wrapper<E> {
   }
   int max_steps() const { return max_steps_; }
   int elapsed_steps() const { return steps_; }
+  void save(Checkpoint& c, const std::string& prefix) const override {
+    this->env_.save(c, prefix);
+    c.put(prefix + "time_limit.steps", static_cast<std::uint64_t>(steps_));
+  }
+  void restore(const Checkpoint& c, const std::string& prefix) override {
+    this->env_.restore(c, prefix);
+    steps_ = static_cast<int>(c.word(prefix + "time_limit.steps"));
+  }
 
  private:
   int max_steps_, steps_ = 0;
@@ -145,6 +167,18 @@ class RecordEpisodeStatistics : public Wrapper<E> {
   }
   const std::vector<double>& returns() const { return returns_; }
   const std::vector<int>& lengths() const { return lengths_; }
+  // The episode under way (its return and length so far); the finished
+  // episodes' lists are statistics, not state, and are not carried.
+  void save(Checkpoint& c, const std::string& prefix) const override {
+    this->env_.save(c, prefix);
+    c.put(prefix + "statistics.return", std::span<const double>(&ret_, 1));
+    c.put(prefix + "statistics.length", static_cast<std::uint64_t>(len_));
+  }
+  void restore(const Checkpoint& c, const std::string& prefix) override {
+    this->env_.restore(c, prefix);
+    ret_ = c.doubles(prefix + "statistics.return", 1)[0];
+    len_ = static_cast<int>(c.word(prefix + "statistics.length"));
+  }
 
  private:
   double ret_ = 0;

@@ -80,16 +80,6 @@ void restore(const Checkpoint& c, const std::string& prefix, LearningCurve& curv
   curve.steps = static_cast<long>(c.word(prefix + "steps"));
 }
 
-void save(Checkpoint& c, const std::string& name, const Rng& rng) {
-  const auto s = rng.state();
-  c.put(name, std::span<const std::uint64_t>(s));
-}
-
-void restore(const Checkpoint& c, const std::string& name, Rng& rng) {
-  const auto s = c.words(name, 4);
-  rng.set_state({s[0], s[1], s[2], s[3]});
-}
-
 nn::OptimizerConfig adam(double learning_rate, double clip_norm) {
   nn::OptimizerConfig c;
   c.kind = nn::OptimizerKind::kAdam;

@@ -109,7 +109,5 @@ void save(Checkpoint& c, const std::string& prefix, const nn::Optimizer& opt);
 void restore(const Checkpoint& c, const std::string& prefix, nn::Optimizer& opt);
 void save(Checkpoint& c, const std::string& prefix, const LearningCurve& curve);
 void restore(const Checkpoint& c, const std::string& prefix, LearningCurve& curve);
-void save(Checkpoint& c, const std::string& name, const Rng& rng);
-void restore(const Checkpoint& c, const std::string& name, Rng& rng);
 
 }  // namespace arbor::rl

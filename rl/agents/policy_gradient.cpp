@@ -185,6 +185,9 @@ class EvaluationSchedule {
     at(
         steps, [&](const std::vector<double>& o) { return std::int64_t{nets.greedy(o)}; }, curve);
   }
+  // The step of the last evaluation, for a checkpoint.
+  long next() const { return next_; }
+  void set_next(long next) { next_ = next; }
 
  private:
   long every_;
@@ -283,6 +286,31 @@ class Rollouts {
     }
   }
 
+  // Every copy's episode under way, its observation, return and length so
+  // far, and the episode counter that seeds the resets.
+  void save(Checkpoint& c) const {
+    for (std::size_t i = 0; i < envs_.size(); ++i) {
+      const std::string p = "rollouts." + std::to_string(i) + ".";
+      envs_[i]->save(c, p);
+      c.put(p + "obs", std::span<const double>(obs_[i]));
+    }
+    c.put("rollouts.returns", std::span<const double>(returns_));
+    std::vector<std::uint64_t> lengths(lengths_.begin(), lengths_.end());
+    c.put("rollouts.lengths", std::span<const std::uint64_t>(lengths));
+    c.put("rollouts.episodes", episodes_);
+  }
+  void restore(const Checkpoint& c) {
+    for (std::size_t i = 0; i < envs_.size(); ++i) {
+      const std::string p = "rollouts." + std::to_string(i) + ".";
+      envs_[i]->restore(c, p);
+      obs_[i] = c.doubles(p + "obs", obs_[i].size());
+    }
+    returns_ = c.doubles("rollouts.returns", envs_.size());
+    const auto lengths = c.words("rollouts.lengths", envs_.size());
+    lengths_.assign(lengths.begin(), lengths.end());
+    episodes_ = c.word("rollouts.episodes");
+  }
+
  private:
   std::uint64_t next_seed() { return seed_ + episodes_++; }
   std::vector<std::unique_ptr<E>> envs_;
@@ -297,6 +325,49 @@ std::vector<std::size_t> all_rows(std::size_t n) {
   std::vector<std::size_t> rows(n);
   std::iota(rows.begin(), rows.end(), 0);
   return rows;
+}
+
+// What every on-policy agent carries between updates; `counter` is the
+// agent's own (PPO's update index, REINFORCE's episode index).
+void save_run(Checkpoint& c, const PolicyValueNets& nets, const Rng& rng, long steps,
+              std::uint64_t counter, const LearningCurve& curve, long next_eval) {
+  save(c, "actor.", nets.actor);
+  save(c, "critic.", nets.critic);
+  save(c, "actor_opt.", nets.actor_opt);
+  save(c, "critic_opt.", nets.critic_opt);
+  save(c, "rng", rng);
+  c.put("steps", static_cast<std::uint64_t>(steps));
+  c.put("counter", counter);
+  save(c, "curve.", curve);
+  c.put("next_eval", static_cast<std::uint64_t>(next_eval));
+}
+
+void restore_run(const Checkpoint& c, PolicyValueNets& nets, Rng& rng, long& steps,
+                 std::uint64_t& counter, LearningCurve& curve, long& next_eval) {
+  restore(c, "actor.", nets.actor);
+  restore(c, "critic.", nets.critic);
+  restore(c, "actor_opt.", nets.actor_opt);
+  restore(c, "critic_opt.", nets.critic_opt);
+  restore(c, "rng", rng);
+  steps = static_cast<long>(c.word("steps"));
+  counter = c.word("counter");
+  restore(c, "curve.", curve);
+  next_eval = static_cast<long>(c.word("next_eval"));
+}
+
+// The run's checkpoint at an update boundary: true if the run stops here.
+template <class Schedule>
+bool stop_here(const RunCheckpoint& rc, const PolicyValueNets& nets, const Rng& rng, long steps,
+               std::uint64_t counter, LearningCurve& curve, const Schedule& evaluator,
+               const std::function<void(Checkpoint&)>& more = {}) {
+  if (rc.stop_after <= 0 || steps < rc.stop_after) return false;
+  curve.steps = steps;
+  if (rc.save) {
+    *rc.save = Checkpoint();
+    save_run(*rc.save, nets, rng, steps, counter, curve, evaluator.next());
+    if (more) more(*rc.save);
+  }
+  return true;
 }
 
 // `epochs` passes over the batch in minibatches of `size` rows, reshuffled
@@ -348,7 +419,8 @@ int PolicyValueNets::greedy(const std::vector<double>& obs) const {
 double PolicyValueNets::value(const std::vector<double>& obs) const { return value_of(*this, obs); }
 
 PolicyGradientResult reinforce(const PolicyGradientConfig& c,
-                               const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+                               const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                               const RunCheckpoint& rc) {
   const auto start = std::chrono::steady_clock::now();
   auto env = make_env();
   PolicyGradientResult out{{}, make_nets(c, *env, seed)};
@@ -360,7 +432,16 @@ PolicyGradientResult reinforce(const PolicyGradientConfig& c,
   std::vector<float> rewards, values;
   long steps = 0;
   int pending = 0;  // episodes in the batch
-  for (std::uint64_t episode = 0; steps < c.total_steps; ++episode) {
+  // Each episode is reset with seed + its index: a checkpoint between
+  // updates carries no environment state.
+  std::uint64_t first = 0;
+  if (rc.resume) {
+    long next_eval = 0;
+    restore_run(*rc.resume, out.nets, rng, steps, first, out.curve, next_eval);
+    evaluator.set_next(next_eval);
+  }
+  for (std::uint64_t episode = first; steps < c.total_steps; ++episode) {
+    if (pending == 0 && stop_here(rc, out.nets, rng, steps, episode, out.curve, evaluator)) break;
     rewards.clear();
     values.clear();
     std::vector<double> obs = env->reset(seed + episode).first;
@@ -452,8 +533,24 @@ PolicyGradientResult actor_critic(const PolicyGradientConfig& c,
   return out;
 }
 
+// A resumed run's state back in place: the nets, streams, counters, curve,
+// the evaluation schedule and the environments' episodes under way.
+template <class Schedule>
+std::uint64_t resume_rollout_run(const RunCheckpoint& rc, PolicyValueNets& nets, Rng& rng,
+                                 long& steps, LearningCurve& curve, Schedule& evaluator,
+                                 Rollouts<>& rollouts) {
+  std::uint64_t counter = 0;
+  if (!rc.resume) return counter;
+  long next_eval = 0;
+  restore_run(*rc.resume, nets, rng, steps, counter, curve, next_eval);
+  evaluator.set_next(next_eval);
+  rollouts.restore(*rc.resume);
+  return counter;
+}
+
 PolicyGradientResult a2c(const PolicyGradientConfig& c,
-                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                         const RunCheckpoint& rc) {
   const auto start = std::chrono::steady_clock::now();
   Rollouts<> rollouts(make_env, c.envs, seed);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
@@ -461,7 +558,10 @@ PolicyGradientResult a2c(const PolicyGradientConfig& c,
   Rng rng(seed);
   Batch b;
   long steps = 0;
+  resume_rollout_run(rc, out.nets, rng, steps, out.curve, evaluator, rollouts);
+  const auto save_rollouts = [&](Checkpoint& ck) { rollouts.save(ck); };
   while (steps < c.total_steps) {
+    if (stop_here(rc, out.nets, rng, steps, 0, out.curve, evaluator, save_rollouts)) break;
     rollouts.collect(out.nets, c, rng, b, steps, out.curve);
     set_rate_scale(out.nets, rate_scale(c, steps));
     update(out.nets, b, all_rows(b.size()), Surrogate::kVanilla, 0, c.entropy_coef, false);
@@ -474,7 +574,8 @@ PolicyGradientResult a2c(const PolicyGradientConfig& c,
 }
 
 PolicyGradientResult ppo(const PolicyGradientConfig& c,
-                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                         const RunCheckpoint& rc) {
   const auto start = std::chrono::steady_clock::now();
   Rollouts<> rollouts(make_env, c.envs, seed);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
@@ -483,7 +584,13 @@ PolicyGradientResult ppo(const PolicyGradientConfig& c,
   Batch b;
   long steps = 0;
   const long updates = std::max(1L, c.total_steps / (static_cast<long>(c.envs) * c.n_steps));
-  for (long u = 0; u < updates; ++u) {
+  const auto first = static_cast<long>(
+      resume_rollout_run(rc, out.nets, rng, steps, out.curve, evaluator, rollouts));
+  const auto save_rollouts = [&](Checkpoint& ck) { rollouts.save(ck); };
+  for (long u = first; u < updates; ++u) {
+    if (stop_here(rc, out.nets, rng, steps, static_cast<std::uint64_t>(u), out.curve, evaluator,
+                  save_rollouts))
+      break;
     rollouts.collect(out.nets, c, rng, b, steps, out.curve);
     set_rate_scale(out.nets, rate_scale(c, steps));
     const double clip = c.anneal ? c.clip * (1.0 - static_cast<double>(u) / updates) : c.clip;
@@ -653,7 +760,8 @@ GaussianPolicyResult ppo_gaussian(const PolicyGradientConfig& c,
 }
 
 PolicyGradientResult trpo(const PolicyGradientConfig& c,
-                          const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed) {
+                          const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                          const RunCheckpoint& rc) {
   const auto start = std::chrono::steady_clock::now();
   Rollouts<> rollouts(make_env, c.envs, seed);
   PolicyGradientResult out{{}, make_nets(c, *make_env(), seed)};
@@ -663,7 +771,10 @@ PolicyGradientResult trpo(const PolicyGradientConfig& c,
   Batch b;
   long steps = 0;
   const int a = actor.config().outputs;
+  resume_rollout_run(rc, out.nets, rng, steps, out.curve, evaluator, rollouts);
+  const auto save_rollouts = [&](Checkpoint& ck) { rollouts.save(ck); };
   while (steps < c.total_steps) {
+    if (stop_here(rc, out.nets, rng, steps, 0, out.curve, evaluator, save_rollouts)) break;
     rollouts.collect(out.nets, c, rng, b, steps, out.curve);
     set_rate_scale(out.nets, rate_scale(c, steps));
     const int n = static_cast<int>(b.size());

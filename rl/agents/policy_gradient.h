@@ -76,6 +76,19 @@ struct PolicyGradientConfig {
   int past_selves = 20;
 };
 
+// Stopping and resuming an on-policy run exactly (REINFORCE, A2C, PPO,
+// TRPO): a run given `resume` continues from that checkpoint (written by the
+// same agent, config and seed); with `stop_after` > 0 it stops at the first
+// update boundary at or past that many environment steps and writes its
+// whole state (nets, optimizers, random streams, the environments'
+// episodes under way, the curve) to `save`. Resumed, the run gives the
+// same weights and the same curve as a run never stopped.
+struct RunCheckpoint {
+  const Checkpoint* resume = nullptr;
+  long stop_after = 0;
+  Checkpoint* save = nullptr;
+};
+
 class PolicyValueNets {
  public:
   PolicyValueNets(int obs_size, int actions, const PolicyGradientConfig& config, Rng& init);
@@ -92,15 +105,18 @@ struct PolicyGradientResult {
 };
 
 PolicyGradientResult reinforce(const PolicyGradientConfig& config,
-                               const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed);
+                               const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                               const RunCheckpoint& checkpoint = {});
 PolicyGradientResult actor_critic(const PolicyGradientConfig& config,
                                   const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed);
 PolicyGradientResult a2c(const PolicyGradientConfig& config,
-                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed);
+                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                         const RunCheckpoint& checkpoint = {});
 PolicyGradientResult a3c(const PolicyGradientConfig& config,
                          const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed);
 PolicyGradientResult ppo(const PolicyGradientConfig& config,
-                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed);
+                         const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                         const RunCheckpoint& checkpoint = {});
 // PPO for continuous actions: a Gaussian policy whose mean is the actor's
 // output and whose log standard deviation is one learnt number per action
 // dimension (state-independent, starting at 0); actions are clipped to the
@@ -118,7 +134,8 @@ GaussianPolicyResult ppo_gaussian(const PolicyGradientConfig& config,
                                   std::uint64_t seed);
 
 PolicyGradientResult trpo(const PolicyGradientConfig& config,
-                          const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed);
+                          const EnvMaker<DiscreteControlEnv>& make_env, std::uint64_t seed,
+                          const RunCheckpoint& checkpoint = {});
 
 // PPO by self-play on a two-player zero-sum turn game (a TurnEnv with
 // action masks, such as BoardGameEnv): one policy and one critic play both

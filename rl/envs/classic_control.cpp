@@ -37,6 +37,19 @@ void CartPole::set_state(const std::array<double, 4>& s) {
   guard_.started();
 }
 
+void CartPole::save(Checkpoint& c, const std::string& prefix) const {
+  c.put(prefix + "cartpole.state", std::span<const double>(s_));
+  c.put(prefix + "cartpole.live", std::uint64_t{guard_.live()});
+  rl::save(c, prefix + "cartpole.rng", rng_);
+}
+
+void CartPole::restore(const Checkpoint& c, const std::string& prefix) {
+  const std::vector<double> s = c.doubles(prefix + "cartpole.state", 4);
+  std::copy(s.begin(), s.end(), s_.begin());
+  guard_.set_live(c.word(prefix + "cartpole.live") != 0);
+  rl::restore(c, prefix + "cartpole.rng", rng_);
+}
+
 StepResult<std::vector<double>> CartPole::step(const std::int64_t& action) {
   check_action(act_, action);
   guard_.check();

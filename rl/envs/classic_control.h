@@ -38,6 +38,8 @@ class CartPole : public Env<Box, Discrete> {
   // Sets (x, x_dot, theta, theta_dot) and starts an episode from it.
   void set_state(const std::array<double, 4>& s);
   const std::array<double, 4>& state() const { return s_; }
+  void save(Checkpoint& c, const std::string& prefix) const override;
+  void restore(const Checkpoint& c, const std::string& prefix) override;
 
  private:
   Box obs_;

@@ -5,6 +5,8 @@
 // random policy's ~22, Pendulum well above a random policy's ~-1,200).
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +113,63 @@ TEST(Dqn, ResumedFromACheckpointEqualsARunNeverStopped) {
   other.hidden = {16};
   Dqn wrong(other, cartpole, 9);
   EXPECT_THROW(wrong.restore(straight.checkpoint()), CheckpointError);
+}
+
+// The on-policy agents stopped at an update boundary (mid-episode for the
+// rollout agents: their environments' episodes travel in the checkpoint),
+// written out and read back, then resumed: the same weights, curve and
+// evaluations as a run never stopped.
+TEST(OnPolicy, ResumedFromACheckpointEqualsARunNeverStopped) {
+  using Run =
+      std::function<PolicyGradientResult(const PolicyGradientConfig&, const RunCheckpoint&)>;
+  PolicyGradientConfig c;
+  c.hidden = {16};
+  c.total_steps = 2400;
+  c.eval_every = 500;
+  c.eval_episodes = 2;
+  c.envs = 4;
+  c.n_steps = 32;
+  c.epochs = 2;
+  c.minibatch = 32;
+  c.critic_epochs = 2;
+  c.episodes_per_update = 2;
+  c.anneal = true;
+  const struct {
+    const char* name;
+    Run run;
+  } agents[] = {
+      {"REINFORCE", [](auto& cfg, auto& rc) { return reinforce(cfg, cartpole, 4, rc); }},
+      {"A2C", [](auto& cfg, auto& rc) { return a2c(cfg, cartpole, 4, rc); }},
+      {"PPO", [](auto& cfg, auto& rc) { return ppo(cfg, cartpole, 4, rc); }},
+      {"TRPO", [](auto& cfg, auto& rc) { return trpo(cfg, cartpole, 4, rc); }},
+  };
+  for (const auto& agent : agents) {
+    const PolicyGradientResult straight = agent.run(c, {});
+    Checkpoint saved;
+    const PolicyGradientResult first = agent.run(c, {nullptr, 1000, &saved});
+    ASSERT_GE(first.curve.steps, 1000) << agent.name;
+    ASSERT_LT(first.curve.steps, straight.curve.steps) << agent.name;
+    const Checkpoint read = Checkpoint::parse(saved.serialize(), "run.ckpt");
+    const PolicyGradientResult resumed = agent.run(c, {&read, 0, nullptr});
+    ASSERT_EQ(resumed.curve.steps, straight.curve.steps) << agent.name;
+    for (std::size_t t = 0; t < straight.nets.actor.tensors().size(); ++t)
+      EXPECT_EQ(resumed.nets.actor.tensors()[t].value, straight.nets.actor.tensors()[t].value)
+          << agent.name;
+    for (std::size_t t = 0; t < straight.nets.critic.tensors().size(); ++t)
+      EXPECT_EQ(resumed.nets.critic.tensors()[t].value, straight.nets.critic.tensors()[t].value)
+          << agent.name;
+    EXPECT_EQ(resumed.curve.episode_return, straight.curve.episode_return) << agent.name;
+    EXPECT_EQ(resumed.curve.episode_end, straight.curve.episode_end) << agent.name;
+    EXPECT_EQ(resumed.curve.eval_step, straight.curve.eval_step) << agent.name;
+    EXPECT_EQ(resumed.curve.eval_mean, straight.curve.eval_mean) << agent.name;
+    EXPECT_GE(straight.curve.eval_step.size(), 4u) << agent.name;
+  }
+  // A checkpoint of another architecture is refused by name.
+  Checkpoint saved;
+  ppo(c, cartpole, 4, {nullptr, 1000, &saved});
+  PolicyGradientConfig other = c;
+  other.hidden = {8};
+  EXPECT_THROW(ppo(other, cartpole, 4, {&saved, 0, nullptr}), CheckpointError);
 }
 
 TEST(Ddpg, ResumedFromACheckpointEqualsARunNeverStopped) {
@@ -288,15 +347,17 @@ TEST(Learns, PolicyGradientsOnCartPole) {
   trpo_cfg.critic_epochs = 10;
   const struct {
     const char* name;
-    PolicyGradientResult (*run)(const PolicyGradientConfig&, const EnvMaker<DiscreteControlEnv>&,
-                                std::uint64_t);
+    std::function<PolicyGradientResult(const PolicyGradientConfig&,
+                                       const EnvMaker<DiscreteControlEnv>&, std::uint64_t)>
+        run;
     PolicyGradientConfig cfg;
-  } cases[] = {{"PPO", ppo, ppo_cfg},
-               {"TRPO", trpo, trpo_cfg},
-               {"A2C", a2c, a2c_cfg},
-               {"A3C", a3c, a2c_cfg},
-               {"REINFORCE", reinforce, reinforce_cfg},
-               {"actor-critic", actor_critic, ac_cfg}};
+  } cases[] = {
+      {"PPO", [](auto& c, auto& m, auto s) { return ppo(c, m, s); }, ppo_cfg},
+      {"TRPO", [](auto& c, auto& m, auto s) { return trpo(c, m, s); }, trpo_cfg},
+      {"A2C", [](auto& c, auto& m, auto s) { return a2c(c, m, s); }, a2c_cfg},
+      {"A3C", a3c, a2c_cfg},
+      {"REINFORCE", [](auto& c, auto& m, auto s) { return reinforce(c, m, s); }, reinforce_cfg},
+      {"actor-critic", actor_critic, ac_cfg}};
   for (const auto& k : cases) {
     const PolicyGradientResult r = k.run(k.cfg, cartpole, 1);
     if (kFigures) {

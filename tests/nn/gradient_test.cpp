@@ -102,12 +102,13 @@ int check_finite_differences(PolicyValueNet<double>& net, Loss&& loss) {
   return checked;
 }
 
-TEST(NetGradient, EveryTensorMatchesFiniteDifferences) {
-  const NetConfig c = tiny_config();
-  Rng rng(7);
+// Drawn weights with non-trivial BatchNorm affine parameters (so their
+// gradients matter), then every trainable weight's gradient of the policy,
+// value and L2 loss against finite differences.
+void check_whole_net(const NetConfig& c, std::uint64_t seed) {
+  Rng rng(seed);
   PolicyValueNet<double> net(c);
   net.init(rng);
-  // Non-trivial BatchNorm affine parameters, so their gradients matter.
   for (auto& t : net.tensors())
     if (t.name.ends_with(".gamma") || t.name.ends_with(".beta"))
       for (double& v : t.value) v = 0.5 + rng.uniform_double();
@@ -119,11 +120,12 @@ TEST(NetGradient, EveryTensorMatchesFiniteDifferences) {
   net.zero_grad();
   net.backward(dl, dv);
   net.add_l2_gradient(kL2);
-
   const int checked =
       check_finite_differences(net, [&] { return loss_of(net, targets, n, nullptr, nullptr); });
   EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
 }
+
+TEST(NetGradient, EveryTensorMatchesFiniteDifferences) { check_whole_net(tiny_config(), 7); }
 
 // The aux heads' targets and weights: ownership of -1, 0 or +1 a point,
 // a margin, and a mask that leaves one sample without targets.
@@ -238,26 +240,11 @@ TEST(NetGradient, AddingAuxHeadsKeepsPolicyAndValue) {
 TEST(NetGradient, GlobalPoolingMatchesFiniteDifferences) {
   NetConfig c = tiny_config();
   c.global_pool_every = 1;  // both blocks pool: the gradient crosses one pooling into the next
-  Rng rng(11);
   PolicyValueNet<double> net(c);
-  net.init(rng);
-  for (auto& t : net.tensors())
-    if (t.name.ends_with(".gamma") || t.name.ends_with(".beta"))
-      for (double& v : t.value) v = 0.5 + rng.uniform_double();
-  net.weights_changed();
   int maps = 0;
   for (const auto& t : net.tensors()) maps += t.name.ends_with(".gpool.weight");
   EXPECT_EQ(maps, 2);
-  const int n = 3;
-  const Targets targets = random_targets(c, n, rng);
-  std::vector<double> dl, dv;
-  loss_of(net, targets, n, &dl, &dv);
-  net.zero_grad();
-  net.backward(dl, dv);
-  net.add_l2_gradient(kL2);
-  const int checked =
-      check_finite_differences(net, [&] { return loss_of(net, targets, n, nullptr, nullptr); });
-  EXPECT_EQ(checked, static_cast<int>(net.parameter_count()));
+  check_whole_net(c, 11);
 }
 
 TEST(NetGradient, AddingGlobalPoolingKeepsTheOutputsAndTrainingMovesTheMaps) {

@@ -96,6 +96,18 @@ std::uint32_t u32_at(const std::string& bytes, std::size_t at) {
   return v;
 }
 
+// Both nets' policy and value through the inference net, bit for bit, on
+// the batch's three positions (of the small config's 26 actions).
+void expect_same_play(const PolicyValueNet<float>& x, const PolicyValueNet<float>& y,
+                      const TrainingBatch& batch) {
+  InferenceNet a(x, 3), b(y, 3);
+  std::vector<float> la(3 * 26), lb(3 * 26), va(3), vb(3);
+  a.evaluate(batch.inputs.data(), 3, la.data(), va.data());
+  b.evaluate(batch.inputs.data(), 3, lb.data(), vb.data());
+  EXPECT_EQ(la, lb);
+  EXPECT_EQ(va, vb);
+}
+
 TEST(WeightFile, AuxHeadsRoundTripAndNetsWithoutThemKeepTheOldLayout) {
   NetConfig c = small_config();
   Rng rng(8);
@@ -123,12 +135,7 @@ TEST(WeightFile, AuxHeadsRoundTripAndNetsWithoutThemKeepTheOldLayout) {
   EXPECT_EQ(o1, o2);
   EXPECT_EQ(s1, s2);
   // Play reads the policy and value of either file alike.
-  InferenceNet a(plain, 3), b(*loaded.net, 3);
-  std::vector<float> la(3 * 26), lb(3 * 26), va(3), vb(3);
-  a.evaluate(batch.inputs.data(), 3, la.data(), va.data());
-  b.evaluate(batch.inputs.data(), 3, lb.data(), vb.data());
-  EXPECT_EQ(la, lb);
-  EXPECT_EQ(va, vb);
+  expect_same_play(plain, *loaded.net, batch);
 
   // An aux_heads field this build does not know is refused by name.
   std::string bad = bytes;
@@ -149,12 +156,7 @@ TEST(WeightFile, GlobalPoolingRoundTripsAndAClaimBeyondTheTowerIsRefused) {
   const LoadedNet loaded = parse_net(bytes, "pool.arbnn");
   EXPECT_EQ(loaded.net->config(), c);
   const TrainingBatch batch = random_batch(c, 3, rng);
-  InferenceNet a(net, 3), b(*loaded.net, 3);
-  std::vector<float> la(3 * 26), lb(3 * 26), va(3), vb(3);
-  a.evaluate(batch.inputs.data(), 3, la.data(), va.data());
-  b.evaluate(batch.inputs.data(), 3, lb.data(), vb.data());
-  EXPECT_EQ(la, lb);
-  EXPECT_EQ(va, vb);
+  expect_same_play(net, *loaded.net, batch);
 
   // The period is the eleventh field; one longer than the tower is refused.
   std::string bad = bytes;

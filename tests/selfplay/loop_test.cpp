@@ -303,21 +303,25 @@ TEST(Loop, AuxHeadsAreTrainedAndGraftedOntoAnInitModel) {
   EXPECT_NE(gen1.net->tensor("score.fc.weight").value, gen0.net->tensor("score.fc.weight").value);
 }
 
+// One short `arbor loop` iteration on 5x5 Go with Adam (so generations carry
+// optimizer moments), no resigning, and the given flags after.
+testing::ProcessResult go5_loop(const std::string& db, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{ARBOR_BINARY,   "loop", "--db",           db,  "--game",    "go",
+                                "--size",       "5",    "--iterations",   "1", "--games",   "4",
+                                "--visits",     "8",    "--steps",        "4", "--batch",   "16",
+                                "--gate-games", "0",    "--report-games", "0", "--threads", "1",
+                                "--optimizer",  "adam", "--resign-value", "-1"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return testing::run_process(argv);
+}
+
 // Global pooling added to a run under way: the resumed run's next generation
 // is the newest net with zero pooling maps (every old tensor and optimizer
 // moment as it was), and the generation trained from it moves the maps.
 TEST(Loop, GlobalPoolingIsAddedToAResumedRunAsTheSameNetThenTrained) {
   testing::TempDir dir;
   const std::string db = dir.file("run.sqlite");
-  const auto loop = [&](std::vector<std::string> extra) {
-    std::vector<std::string> argv{ARBOR_BINARY,   "loop", "--db",           db,  "--game",    "go",
-                                  "--size",       "5",    "--iterations",   "1", "--games",   "4",
-                                  "--visits",     "8",    "--steps",        "4", "--batch",   "16",
-                                  "--gate-games", "0",    "--report-games", "0", "--threads", "1",
-                                  "--optimizer",  "adam", "--resign-value", "-1"};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return testing::run_process(argv);
-  };
+  const auto loop = [&](const std::vector<std::string>& extra) { return go5_loop(db, extra); };
   auto r = loop({});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = loop({"--global-pool", "2"});
@@ -372,15 +376,7 @@ TEST(Loop, GlobalPoolingIsAddedToAResumedRunAsTheSameNetThenTrained) {
 TEST(Loop, AResumedRunGrowsIntoTheLibertyFeaturesAndItsNetPlays) {
   testing::TempDir dir;
   const std::string db = dir.file("run.sqlite");
-  const auto loop = [&](std::vector<std::string> extra) {
-    std::vector<std::string> argv{ARBOR_BINARY,   "loop", "--db",           db,  "--game",    "go",
-                                  "--size",       "5",    "--iterations",   "1", "--games",   "4",
-                                  "--visits",     "8",    "--steps",        "4", "--batch",   "16",
-                                  "--gate-games", "0",    "--report-games", "0", "--threads", "1",
-                                  "--optimizer",  "adam", "--resign-value", "-1"};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return testing::run_process(argv);
-  };
+  const auto loop = [&](const std::vector<std::string>& extra) { return go5_loop(db, extra); };
   auto r = loop({});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = loop({"--features", "alphazero-liberties"});

@@ -160,8 +160,8 @@ TEST(GoFeatures, AlphaZeroPlanesHoldEightPositionsFromTheMoversView) {
   EXPECT_EQ(at(16, 0), 1.0f);  // Black to move
 }
 
-TEST(GoFeatures, CompactPlanesCountLibertiesAndMarkKoAndLastMoves) {
-  go::State s(5, go::default_rules(5), go::Features::kCompact);
+// A 5x5 game to the ko Black has just taken at C3 (White may not retake).
+void play_to_the_ko(go::State& s) {
   for (const auto& [c, v] : std::vector<std::pair<go::Color, std::string>>{{kBlack, "C4"},
                                                                            {kWhite, "D4"},
                                                                            {kBlack, "B3"},
@@ -171,7 +171,12 @@ TEST(GoFeatures, CompactPlanesCountLibertiesAndMarkKoAndLastMoves) {
                                                                            {kBlack, "A1"},
                                                                            {kWhite, "C3"},
                                                                            {kBlack, "D3"}})
-    s.play(c, vertex(s, v));  // Black takes the ko at C3
+    s.play(c, vertex(s, v));
+}
+
+TEST(GoFeatures, CompactPlanesCountLibertiesAndMarkKoAndLastMoves) {
+  go::State s(5, go::default_rules(5), go::Features::kCompact);
+  play_to_the_ko(s);  // Black takes the ko at C3
   ASSERT_EQ(s.plane_shape().planes, 14);
   std::vector<float> planes(static_cast<std::size_t>(s.plane_shape().size()));
   s.encode(planes);
@@ -197,16 +202,7 @@ TEST(GoFeatures, TheLibertySetIsTheAlphaZeroPlanesThenChainsByLibertiesAndTheKo)
   // counted by hand: White's D4, E3 and D2 have two each; Black's D3 one,
   // A1 two, C4 and C2 three, B3 four. A state reads any set a net asks for.
   go::State s(5);
-  for (const auto& [c, v] : std::vector<std::pair<go::Color, std::string>>{{kBlack, "C4"},
-                                                                           {kWhite, "D4"},
-                                                                           {kBlack, "B3"},
-                                                                           {kWhite, "E3"},
-                                                                           {kBlack, "C2"},
-                                                                           {kWhite, "D2"},
-                                                                           {kBlack, "A1"},
-                                                                           {kWhite, "C3"},
-                                                                           {kBlack, "D3"}})
-    s.play(c, vertex(s, v));
+  play_to_the_ko(s);
   EXPECT_TRUE(s.encodes(17));
   EXPECT_TRUE(s.encodes(24));
   EXPECT_TRUE(s.encodes(14));

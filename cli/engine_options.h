@@ -24,6 +24,10 @@ struct EngineEntry {
 inline constexpr EngineEntry kEngines[] = {
     {"uct", "UCT with random rollouts (Stratego: information-set MCTS)",
      "go gomoku tictactoe nim stratego", false},
+    {"pure-mcts",
+     "pure MCTS, a yardstick: UCT over every legal move with uniform random playouts, none "
+     "of the game's tactics",
+     "gomoku tictactoe nim", false},
     {"random", "uniform random moves", "go gomoku tictactoe nim stratego", false},
     {"zero", "Arbor-Zero: PUCT with a policy-value net (--model; 9x9 Go: the shipped net)",
      "go gomoku tictactoe nim", true},

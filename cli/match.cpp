@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "cli/command.h"
 #include "cli/match_stats.h"
@@ -20,6 +21,7 @@
 #include "cli/sprt.h"
 #include "cli/stratego_match.h"
 #include "core/time_control.h"
+#include "games/gomoku/openings.h"
 #include "games/gomoku/state.h"
 #include "gtp/gomocup_client.h"
 #include "gtp/gtp_client.h"
@@ -36,6 +38,7 @@ struct MatchConfig {
   std::string game = "go";
   std::string rule = "freestyle";  // gomoku
   int timeout_turn_ms = 1000;      // gomoku: INFO timeout_turn
+  std::string openings = "none";   // gomoku: none | renju26 (games/gomoku/openings.h)
   int playouts = 2000;             // stratego: the bots' budget
   std::int64_t seed = 1;           // stratego: setups and bots
   std::string setups = "uniform";  // stratego: uniform or guarded
@@ -343,9 +346,14 @@ class GomokuMatch {
     rules.width = rules.height = cfg_.size;
     rules.exact_five = cfg_.rule == "exact";
     gomoku::State state(rules);
+    std::string opening_label;
+    if (cfg_.openings == "renju26") {
+      const gomoku::Opening opening = gomoku::opening_of_game(rules, index);
+      state = gomoku::state_after(rules, opening);
+      opening_label = gomoku::opening_text(rules, opening);
+    }
     std::unique_ptr<gtp::GomocupClient> brains[2];  // by colour
     const int engine_of_colour[2] = {a_black ? 0 : 1, a_black ? 1 : 0};
-    std::string sgf_moves;
     auto forfeit = [&](int colour, const std::string& why) {
       out.winner = 1 - engine_of_colour[colour];
       out.result = colour == 0 ? "W+F" : "B+F";
@@ -366,22 +374,44 @@ class GomokuMatch {
         forfeit(c, std::string("failed to start: ") + e.what());
       }
     }
-    Action last = kNoAction;
+    // Each brain is told the stones it has not seen: after START, BEGIN on
+    // an empty board, else TURN with the last stone when it saw all before
+    // it, else the whole position by BOARD (the opening, or White's first
+    // move on it).
+    int known[2] = {0, 0};
+    std::chrono::steady_clock::time_point answered[2];
     while (out.result.empty() && !state.is_terminal()) {
       const int c = state.to_move();
-      const std::string command = last == kNoAction ? std::string("BEGIN")
-                                                    : "TURN " + std::to_string(last % cfg_.size) +
-                                                          "," + std::to_string(last / cfg_.size);
+      const auto& history = state.history();
+      const int stones = static_cast<int>(history.size());
+      // Some brains drop a command that comes within milliseconds of their
+      // last answer; a short pause costs nothing at a turn's timescale.
+      std::this_thread::sleep_until(answered[c] + std::chrono::milliseconds(30));
       std::string answer;
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        answer = brains[c]->request(command, timeout);
+        if (stones == 0) {
+          answer = brains[c]->request("BEGIN", timeout);
+        } else if (known[c] == stones - 1) {
+          const int last = history[static_cast<std::size_t>(stones - 1)];
+          answer = brains[c]->request(
+              "TURN " + std::to_string(last % cfg_.size) + "," + std::to_string(last / cfg_.size),
+              timeout);
+        } else {
+          brains[c]->send("BOARD");
+          for (int i = 0; i < stones; ++i) {
+            const int a = history[static_cast<std::size_t>(i)];
+            brains[c]->send(std::to_string(a % cfg_.size) + "," + std::to_string(a / cfg_.size) +
+                            "," + (i % 2 == c ? "1" : "2"));
+          }
+          answer = brains[c]->request("DONE", timeout);
+        }
       } catch (const gtp::EngineFailure& e) {
         forfeit(c, std::string("crashed or hung: ") + e.what());
         break;
       }
-      out.seconds[engine_of_colour[c]] +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      answered[c] = std::chrono::steady_clock::now();
+      out.seconds[engine_of_colour[c]] += std::chrono::duration<double>(answered[c] - t0).count();
       int x = -1, y = -1;
       char tail = 0;
       if (std::sscanf(answer.c_str(), " %d , %d %c", &x, &y, &tail) != 2 || x < 0 || y < 0 ||
@@ -389,17 +419,23 @@ class GomokuMatch {
         forfeit(c, "played an illegal move '" + answer + "'");
         break;
       }
-      last = y * cfg_.size + x;
-      state.apply(last);
+      state.apply(y * cfg_.size + x);
+      known[c] = stones + 1;
       ++out.moves;
-      sgf_moves += std::string(";") + (c == 0 ? "B" : "W") + "[" + static_cast<char>('a' + x) +
-                   static_cast<char>('a' + y) + "]";
     }
     if (out.result.empty()) {
       const int w = state.winner();
       out.result = w < 0 ? "0" : w == 0 ? "B+" : "W+";
       out.reason = w < 0 ? "a full board" : "five in a row";
       out.winner = w < 0 ? -1 : engine_of_colour[w];
+    }
+    if (!opening_label.empty()) out.reason += "; opening " + opening_label;
+    std::string sgf_moves;
+    for (std::size_t i = 0; i < state.history().size(); ++i) {
+      const int a = state.history()[i];
+      sgf_moves += std::string(";") + (i % 2 == 0 ? "B" : "W") + "[" +
+                   static_cast<char>('a' + a % cfg_.size) + static_cast<char>('a' + a / cfg_.size) +
+                   "]";
     }
     out.sgf = "(;GM[4]FF[4]SZ[" + std::to_string(cfg_.size) + "]RE[" + out.result + "]" +
               sgf_moves + ")\n";
@@ -480,6 +516,8 @@ int run_match(MatchConfig cfg) {
     throw ConfigError("size: Go boards are at most " + std::to_string(go::kMaxSize));
   if (cfg.size < 5) throw ConfigError("size: boards start at 5x5");
   if (cfg.game == "gomoku") cfg.komi = 0;
+  if (cfg.game != "gomoku" && cfg.openings != "none")
+    throw ConfigError("openings: the opening sets are gomoku's");
   if (cfg.game != "go" && !cfg.scorer.empty())
     throw ConfigError("scorer: only Go games are counted by a scorer");
   if (cfg.a.empty() || cfg.b.empty())
@@ -589,6 +627,10 @@ Command add_match_command(CLI::App& parent) {
   options->add("size", &cfg->size, "Board size (0: 9 for Go, 15 for gomoku)", 0, gomoku::kMaxSize);
   options->add("rule", &cfg->rule, "Gomoku: five or more wins, or exactly five",
                {"freestyle", "exact"});
+  options->add("openings", &cfg->openings,
+               "Gomoku: each game from the empty board, or from one of the 26 three-stone "
+               "openings of renju practice, each played from both sides (games 2k and 2k+1)",
+               {"none", "renju26"});
   options->add("timeout-turn", &cfg->timeout_turn_ms,
                "Gomoku: milliseconds a move (INFO timeout_turn)", 1, 86'400'000);
   options->add("komi", &cfg->komi, "Komi", -1000.0, 1000.0);

@@ -131,6 +131,20 @@ struct UctSearch {
   }
 };
 
+// The yardstick tactics are measured by: no move filter, no root solver,
+// uniform random playouts (the MCTS-solver still proves terminal wins).
+struct PureMctsSearch {
+  static constexpr std::string_view name = "pure-mcts";
+  static void use_shipped_go9_nets(EngineSettings&) {}
+  static void check_files_given(const EngineSettings&) {}
+  template <Game S, class Make>
+  static SearchMade<Make> build(const EngineSettings& e, const S&, Make& make) {
+    SearchConfig config = search_config_of(e);
+    config.game_tactics = false;
+    return make(config, UniformRolloutEvaluator{}, std::shared_ptr<const void>());
+  }
+};
+
 struct ZeroSearch {
   static constexpr std::string_view name = "zero";
   static void use_shipped_go9_nets(EngineSettings& e) {
@@ -207,7 +221,7 @@ struct SearchEngineRegistry {
     ((e.engine == Engines::name ? Engines::check_files_given(e) : void()), ...);
   }
 };
-using SearchEngines = SearchEngineRegistry<UctSearch, ZeroSearch, AlphaGoSearch>;
+using SearchEngines = SearchEngineRegistry<UctSearch, PureMctsSearch, ZeroSearch, AlphaGoSearch>;
 
 // The search the engine `e` names, built for a game like `example`; see
 // SearchEngineRegistry::build. The one place an engine name becomes a search.

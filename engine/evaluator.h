@@ -29,6 +29,17 @@ struct RolloutEvaluator {
   }
 };
 
+// Value by one uniform random playout, ignoring the game's own (tactical)
+// playout: pure MCTS, the yardstick an engine's tactics are measured by.
+struct UniformRolloutEvaluator {
+  static constexpr bool kGivesPriors = false;
+  template <Game S>
+  Returns evaluate(const S& state, const ActionList& /*actions*/, std::span<float> /*priors*/,
+                   Rng& rng) {
+    return uniform_playout(state, rng);
+  }
+};
+
 // Uniform priors and a value of 0 (terminal states aside): PUCT without a
 // net, so engine tests need no trained weights.
 struct UniformEvaluator {

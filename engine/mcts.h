@@ -34,15 +34,31 @@
 
 namespace arbor {
 
-// The moves the search expands: a game may narrow its legal moves to those
-// worth searching (gomoku: a win in one, else the forced blocks, else cells
-// near stones); otherwise all legal moves.
+// The moves the search expands: with `game_tactics` a game may narrow its
+// legal moves to those worth searching (gomoku: a win in one, else the
+// forced blocks, else cells near stones); otherwise all legal moves.
 template <Game S>
-void search_actions(const S& state, ActionList& out) {
+void search_actions(const S& state, ActionList& out, bool game_tactics = true) {
   if constexpr (requires { state.search_actions(out); }) {
-    state.search_actions(out);
+    if (game_tactics) {
+      state.search_actions(out);
+      return;
+    }
+  }
+  state.legal_actions(out);
+}
+
+// Whether a game's own solver proves, cheaply, that the mover of `state`
+// wins (gomoku: a short win by fours); asked once for each node the search
+// expands, so that a forced line ends the subtree without playouts.
+template <Game S>
+bool mover_wins_by_tactics(const S& state) {
+  if constexpr (requires {
+                  { state.quick_forced_win() } -> std::same_as<bool>;
+                }) {
+    return state.quick_forced_win();
   } else {
-    state.legal_actions(out);
+    return false;
   }
 }
 
@@ -126,6 +142,9 @@ class Mcts {
       return false;
     }
     compact_into_root(child);
+    // A leaf proven by the game's tactics names no winning move; as the
+    // root its proof is found again (prove_root_tactics), with the move.
+    if (!arena_[root_].expanded()) arena_[root_].proven.store(0);
     root_state_ = next;
     root_noised_ = false;
     root_tactics_done_ = false;
@@ -383,7 +402,7 @@ class Mcts {
           if constexpr (E::kGivesPriors) break;  // the evaluation came with the expansion
           continue;
         }
-        search_actions(state, w.actions);
+        search_actions(state, w.actions, config_.game_tactics);
         value = evaluator_.evaluate(state, w.actions, std::span<float>{}, w.rng);
         break;
       }
@@ -412,7 +431,16 @@ class Mcts {
       }
       return false;  // a rollout from here meanwhile is as good as any
     }
-    search_actions(state, w.actions);
+    if (index != root_ && config_.solver && config_.game_tactics && mover_wins_by_tactics(state)) {
+      // Proven lost for the player who moved into it; never descended again
+      // (a proven node is a terminal to the search), so it stays a leaf.
+      node.proven.store(-1, std::memory_order_relaxed);
+      node.expand_state.store(Node::kLeaf, std::memory_order_release);
+      (*value)[state.to_move()] = 1.0f;
+      (*value)[1 - state.to_move()] = -1.0f;
+      return true;
+    }
+    search_actions(state, w.actions, config_.game_tactics);
     const auto count = static_cast<std::uint32_t>(w.actions.size());
     const std::uint32_t first = arena_.allocate(count);
     if (first == NodeArena::kFull) {
@@ -548,7 +576,7 @@ class Mcts {
     if constexpr (requires(const S& st) {
                     { st.forced_win() } -> std::same_as<std::optional<Action>>;
                   }) {
-      if (!config_.solver || root_tactics_done_) return;
+      if (!config_.solver || !config_.game_tactics || root_tactics_done_) return;
       root_tactics_done_ = true;
       Node& root = arena_[root_];
       if (root.proven.load() != 0 || root_state_.is_terminal()) return;
@@ -577,7 +605,7 @@ class Mcts {
     if constexpr (E::kGivesPriors) {
       if (!root_value_known_) {  // a root kept from the last move: ask the evaluator once
         Worker& w = workers_[0];
-        search_actions(root_state_, w.actions);
+        search_actions(root_state_, w.actions, config_.game_tactics);
         w.priors.resize(w.actions.size());
         const Returns r = evaluator_.evaluate(root_state_, w.actions, w.priors, w.rng);
         root_value_ = r[root_state_.to_move()];

@@ -5,10 +5,22 @@
 #pragma once
 
 #include <span>
+#include <utility>
 
 #include "games/game.h"
 
 namespace arbor {
+
+// Uniform random legal moves to the end, whatever the game offers.
+template <Game S>
+Returns uniform_playout(S state, Rng& rng) {
+  ActionList actions;
+  while (!state.is_terminal()) {
+    state.legal_actions(actions);
+    state.apply(actions[rng.uniform(static_cast<std::uint32_t>(actions.size()))]);
+  }
+  return state.returns();
+}
 
 template <Game S>
 Returns random_playout(S state, Rng& rng) {
@@ -17,12 +29,7 @@ Returns random_playout(S state, Rng& rng) {
                 }) {
     return state.playout(rng);
   } else {
-    ActionList actions;
-    while (!state.is_terminal()) {
-      state.legal_actions(actions);
-      state.apply(actions[rng.uniform(static_cast<std::uint32_t>(actions.size()))]);
-    }
-    return state.returns();
+    return uniform_playout(std::move(state), rng);
   }
 }
 

@@ -54,6 +54,10 @@ struct SearchConfig {
   float gumbel_c_scale = 0.1f;
   // MCTS-solver: prove wins and losses from terminal states upwards.
   bool solver = true;
+  // The game's own tactics: the moves it says are worth searching (gomoku:
+  // a win, else the forced blocks, else cells near stones) and its solver
+  // at the root. Off, every legal move is expanded: pure MCTS.
+  bool game_tactics = true;
   int threads = 1;
   std::size_t max_memory = std::size_t{1} << 30;
   std::uint64_t seed = 1;

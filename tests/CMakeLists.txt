@@ -46,6 +46,10 @@ add_test(NAME Tools.StrengthCheckOnATinyBudget
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/strength_tiny.sh)
 set_tests_properties(Tools.StrengthCheckOnATinyBudget PROPERTIES
   ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
+add_test(NAME Tools.GomokuStrengthCheckOnATinyBudget
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/gomoku_strength_tiny.sh)
+set_tests_properties(Tools.GomokuStrengthCheckOnATinyBudget PROPERTIES
+  ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
 # The kill-soak's short version: ten SIGKILLs of the loop, then the store's checks.
 add_test(NAME Tools.SoakOfTenKillsLeavesAWholeStore
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/soak --kills 10 --generations 4

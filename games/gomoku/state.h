@@ -106,6 +106,9 @@ class State : public PerfectInformation<State> {
   // A win by continuous fours for the mover, if a bounded search finds one
   // (games/gomoku/vcf.h); the search engine asks this at its root.
   std::optional<Action> forced_win() const;
+  // Whether the mover wins by fours, on a budget small enough to ask at
+  // every node the search expands (a win in one counts).
+  bool quick_forced_win() const;
 
   // Cells where `player`'s stone would make five (under the rules).
   const CellSet& five_points(int player) const { return fives_[static_cast<std::size_t>(player)]; }

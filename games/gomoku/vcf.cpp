@@ -76,6 +76,11 @@ std::optional<Action> State::forced_win() const {
   return find_vcf(*this, VcfLimits{10, 20'000}).move;
 }
 
+bool State::quick_forced_win() const {
+  // A few hundred positions: most expansions have no four to try at all.
+  return find_vcf(*this, VcfLimits{6, 300}).move.has_value();
+}
+
 VcfResult find_vcf(const State& s, const VcfLimits& limits) {
   VcfResult r;
   if (s.is_terminal()) return r;

@@ -6,8 +6,11 @@
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 
 #include "games/gomoku/state.h"
 #include "gtp/gomocup_client.h"
@@ -82,6 +85,37 @@ TEST(GomokuCli, MatchBetweenTwoBrains) {
                                          arbor + " gomocup --engine random"});
   EXPECT_EQ(bad.exit_code, 0) << bad.err;
   EXPECT_NE(bad.out.find("W+F"), std::string::npos) << bad.out;
+}
+
+// From the openings: both brains get the opening's stones by BOARD (White
+// moves first after it, Black at its first turn), each opening is played
+// from both sides, and the record keeps the three stones.
+TEST(GomokuCli, MatchFromTheOpeningsPlaysEachFromBothSides) {
+  const std::string arbor = ARBOR_BINARY;
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("arbor-openings-" + std::to_string(::getpid()));
+  const auto r = testing::run_process(
+      {arbor, "match", "--game", "gomoku", "--games", "2", "--timeout-turn", "100", "--openings",
+       "renju26", "--sgf-dir", dir.string(), "--black", arbor + " gomocup --seed {game}", "--white",
+       arbor + " gomocup --engine pure-mcts --playouts 200 --seed {game}"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("a's score 2.0 of 2"), std::string::npos) << r.out;
+  std::size_t named = 0;
+  for (std::size_t at = r.out.find("opening h8 h9 h10"); at != std::string::npos;
+       at = r.out.find("opening h8 h9 h10", at + 1))
+    ++named;
+  EXPECT_EQ(named, 2u) << r.out;
+  for (const char* game : {"game-0001.sgf", "game-0002.sgf"}) {
+    std::ifstream in(dir / game);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("];B[hh];W[hg];B[hf];W["), std::string::npos) << text.str();
+  }
+  std::filesystem::remove_all(dir);
+  const auto go = testing::run_process({arbor, "match", "--openings", "renju26", "--black",
+                                        "gnugo --mode gtp", "--white", "gnugo --mode gtp"});
+  EXPECT_EQ(go.exit_code, 2);
+  EXPECT_NE(go.err.find("opening sets are gomoku's"), std::string::npos) << go.err;
 }
 
 TEST(GomokuCli, DuelAndPlayKnowGomoku) {

@@ -144,5 +144,66 @@ TEST(GomokuTactics, FindsWinsByContinuousFours) {
   EXPECT_EQ(found, wanted);
 }
 
+// Inside the tree: a move after which the opponent wins by at most two
+// fours (the brute force above) is proven lost as soon as the search
+// expands it, without playouts down the forced line.
+TEST(GomokuTactics, ProvesWinsByFoursInsideTheTree) {
+  int positions = 0, checked = 0;
+  for (std::uint64_t seed = 3000; seed < 6000 && positions < 6; ++seed) {
+    const State s = random_position(seed, 14 + static_cast<int>(seed % 20));
+    if (s.is_terminal() || !s.five_points(0).empty() || !s.five_points(1).empty()) continue;
+    if (vcf(s, 4)) continue;  // the root's own solver would end the search
+    ActionList moves;
+    s.search_actions(moves);
+    std::set<Action> losing;
+    for (const Action m : moves) {
+      State t = s;
+      t.apply(m);
+      if (!t.is_terminal() && vcf(t, 2)) losing.insert(m);
+    }
+    if (losing.empty() || losing.size() == moves.size()) continue;
+    ++positions;
+    SearchConfig c;
+    c.seed = seed;
+    c.max_memory = std::size_t{256} << 20;
+    Mcts<State, RolloutEvaluator> mcts(c, RolloutEvaluator{});
+    mcts.set_root(s);
+    for (const ChildInfo& child : mcts.search(3000).children) {
+      if (!losing.count(child.action) || child.visits < 2) continue;  // not expanded
+      ++checked;
+      EXPECT_EQ(child.proven, -1) << "seed " << seed << ": " << s.action_to_string(child.action)
+                                  << " loses by fours\n"
+                                  << s.to_string();
+    }
+  }
+  EXPECT_EQ(positions, 6);
+  EXPECT_GT(checked, 20);
+}
+
+// Pure MCTS, the yardstick, knows none of this: facing a four it expands
+// every empty cell, where the tactical search expands the one block.
+TEST(GomokuTactics, PureMctsExpandsEveryEmptyCellWhereTacticsExpandTheBlock) {
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed < 400 && checked < 3; ++seed) {
+    const State s = random_position(seed, 8 + static_cast<int>(seed % 25));
+    if (s.is_terminal()) continue;
+    const int me = s.to_move();
+    if (!s.five_points(me).empty() || s.five_points(1 - me).size() != 1) continue;
+    ++checked;
+    SearchConfig c;
+    c.seed = seed;
+    c.max_memory = std::size_t{256} << 20;
+    Mcts<State, RolloutEvaluator> tactical(c, RolloutEvaluator{});
+    tactical.set_root(s);
+    EXPECT_EQ(tactical.search(50).children.size(), 1u);
+    c.game_tactics = false;
+    Mcts<State, UniformRolloutEvaluator> pure(c, UniformRolloutEvaluator{});
+    pure.set_root(s);
+    EXPECT_EQ(pure.search(50).children.size(),
+              static_cast<std::size_t>(s.num_actions() - s.stones()));
+  }
+  EXPECT_EQ(checked, 3);
+}
+
 }  // namespace
 }  // namespace arbor::gomoku

@@ -94,13 +94,22 @@ TEST(GomokuTactics, VcfSearchAgreesWithBruteForce) {
   EXPECT_GT(without, 20);
 }
 
-Action search(const State& s, int playouts, std::uint64_t seed) {
+// A fresh search of `playouts` from `s`: UCT with the game's tactics, or
+// without them (pure MCTS).
+template <class E = RolloutEvaluator>
+SearchSummary search_summary(const State& s, int playouts, std::uint64_t seed,
+                             bool game_tactics = true) {
   SearchConfig c;
   c.seed = seed;
   c.max_memory = std::size_t{256} << 20;
-  Mcts<State, RolloutEvaluator> mcts(c, RolloutEvaluator{});
+  c.game_tactics = game_tactics;
+  Mcts<State, E> mcts(c, E{});
   mcts.set_root(s);
-  return mcts.search(playouts).best_action();
+  return mcts.search(playouts);
+}
+
+Action search(const State& s, int playouts, std::uint64_t seed) {
+  return search_summary(s, playouts, seed).best_action();
 }
 
 TEST(GomokuTactics, WinsInOneAndBlocksFours) {
@@ -163,12 +172,7 @@ TEST(GomokuTactics, ProvesWinsByFoursInsideTheTree) {
     }
     if (losing.empty() || losing.size() == moves.size()) continue;
     ++positions;
-    SearchConfig c;
-    c.seed = seed;
-    c.max_memory = std::size_t{256} << 20;
-    Mcts<State, RolloutEvaluator> mcts(c, RolloutEvaluator{});
-    mcts.set_root(s);
-    for (const ChildInfo& child : mcts.search(3000).children) {
+    for (const ChildInfo& child : search_summary(s, 3000, seed).children) {
       if (!losing.count(child.action) || child.visits < 2) continue;  // not expanded
       ++checked;
       EXPECT_EQ(child.proven, -1) << "seed " << seed << ": " << s.action_to_string(child.action)
@@ -190,16 +194,8 @@ TEST(GomokuTactics, PureMctsExpandsEveryEmptyCellWhereTacticsExpandTheBlock) {
     const int me = s.to_move();
     if (!s.five_points(me).empty() || s.five_points(1 - me).size() != 1) continue;
     ++checked;
-    SearchConfig c;
-    c.seed = seed;
-    c.max_memory = std::size_t{256} << 20;
-    Mcts<State, RolloutEvaluator> tactical(c, RolloutEvaluator{});
-    tactical.set_root(s);
-    EXPECT_EQ(tactical.search(50).children.size(), 1u);
-    c.game_tactics = false;
-    Mcts<State, UniformRolloutEvaluator> pure(c, UniformRolloutEvaluator{});
-    pure.set_root(s);
-    EXPECT_EQ(pure.search(50).children.size(),
+    EXPECT_EQ(search_summary(s, 50, seed).children.size(), 1u);
+    EXPECT_EQ(search_summary<UniformRolloutEvaluator>(s, 50, seed, false).children.size(),
               static_cast<std::size_t>(s.num_actions() - s.stones()));
   }
   EXPECT_EQ(checked, 3);

@@ -2,12 +2,7 @@
 # tools/gomoku_strength on a tiny budget: two games against pure MCTS from
 # the first opening, one from each side, the table read back against the
 # stored games, and a second run that plays nothing again.
-set -euo pipefail
-here=$(cd "$(dirname "$0")/../.." && pwd)
-arbor=${ARBOR:?ARBOR names the arbor binary}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/harness.sh"
 run() { python3 "$here/tools/gomoku_strength" --arbor "$arbor" --out "$out" --games 2 --playouts 300 \
   --pure-playouts 50 --timeout-turn 500 "$@"; }
 run > "$out/first.txt"

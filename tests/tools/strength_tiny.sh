@@ -2,12 +2,7 @@
 # tools/strength on a tiny budget: two games against GNU Go, colours
 # alternating, decided by the scorer, the table read back against the
 # stored games, and a second run that plays nothing again.
-set -euo pipefail
-here=$(cd "$(dirname "$0")/../.." && pwd)
-arbor=${ARBOR:?ARBOR names the arbor binary}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/harness.sh"
 run() { python3 "$here/tools/strength" --arbor "$arbor" --out "$out" --games 2 --playouts 30 \
   --level 1 --engine-args "--resign-winrate 0" "$@"; }
 run > "$out/first.txt"

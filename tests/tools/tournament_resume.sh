@@ -1,15 +1,10 @@
 #!/usr/bin/env bash
 # tools/tournament run again on tiny engines: the second run, asked for one
 # game more a pair, plays exactly the missing game of each pair, numbered on.
-set -euo pipefail
-here=$(cd "$(dirname "$0")/../.." && pwd)
-arbor=${ARBOR:?ARBOR names the arbor binary}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+source "$(dirname "$0")/harness.sh"
 engines=("p10=$arbor gtp --playouts 10 --seed {game}" "p30=$arbor gtp --playouts 30 --seed {game}"
   "p60=$arbor gtp --playouts 60 --seed {game}")
 run() { python3 "$here/tools/tournament" --arbor "$arbor" --size 5 --jobs 2 --out "$out" --games "$1" "${engines[@]}"; }
-fail() { echo "FAIL: $*"; exit 1; }
 run 1 > "$out/first.txt"
 [[ $(sqlite3 "$out/results.sqlite" "SELECT count(*) FROM match_games") == 3 ]] || fail "first run: not 3 games"
 run 2 > "$out/second.txt"

@@ -27,6 +27,6 @@ BenchResult run_search_bench();
 // What run_search_bench() gives in every build (Release and the sanitizer
 // builds alike since -ffp-contract=off). Change it only in a commit that
 // says why the search changed.
-inline constexpr std::uint64_t kBenchSignature = 538839;
+inline constexpr std::uint64_t kBenchSignature = 539405;
 
 }  // namespace arbor::cli

@@ -44,8 +44,13 @@ std::string engine_listing() {
   return out;
 }
 
-void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix) {
+void note_given_options(const Options& options, EngineSettings& e, const std::string& prefix) {
   e.c_uct_given = options.given(prefix + "c-uct");
+  e.c_puct_given = options.given(prefix + "c-puct");
+}
+
+void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix) {
+  note_given_options(options, e, prefix);
   if (e.engine != "random" && e.playouts == 0 && e.seconds == 0.0)
     throw ConfigError(prefix + "playouts and " + prefix +
                       "seconds are both 0: the search would never stop");

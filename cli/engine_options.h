@@ -28,6 +28,10 @@ inline constexpr EngineEntry kEngines[] = {
      "pure MCTS, a yardstick: UCT over every legal move with uniform random playouts, none "
      "of the game's tactics",
      "gomoku tictactoe nim", false},
+    {"threats",
+     "gomoku: PUCT with priors from the threat patterns (fours, open threes, room to grow) "
+     "and threat-aware rollouts",
+     "gomoku", false},
     {"random", "uniform random moves", "go gomoku tictactoe nim stratego", false},
     {"zero", "Arbor-Zero: PUCT with a policy-value net (--model; 9x9 Go: the shipped net)",
      "go gomoku tictactoe nim", true},
@@ -86,6 +90,9 @@ void add_engine_options(Options& options, EngineSettings& e, const std::string& 
 // Checks what the ranges alone cannot (throws ConfigError), and notes
 // which settings the user gave. Call after options.resolve().
 void check_engine_settings(const Options& options, EngineSettings& e, const std::string& prefix);
+// Notes only which settings the user gave (engines keep their own
+// defaults for the rest); for front ends whose clock comes from outside.
+void note_given_options(const Options& options, EngineSettings& e, const std::string& prefix);
 
 // The game's result as a line of text ("B+12", "X wins", "draw").
 template <Game S>

@@ -1,7 +1,7 @@
-// `arbor gomocup` (also run as `pbrain-arbor`): the Gomocup brain, with UCT
-// and the threat-aware rollouts choosing the moves (or a trained net's
-// PUCT, --engine zero), the tree kept between moves, and the manager's time
-// and memory limits obeyed.
+// `arbor gomocup` (also run as `pbrain-arbor`): the Gomocup brain, with PUCT
+// on the threat patterns' priors and threat-aware rollouts choosing the
+// moves (or UCT, --engine uct, or a trained net's PUCT, --engine zero), the
+// tree kept between moves, and the manager's time and memory limits obeyed.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -21,7 +21,8 @@ namespace {
 struct GomocupConfig {
   EngineSettings engine;
   GomocupConfig() {
-    engine.playouts = 0;  // the manager's clock decides
+    engine.engine = "threats";  // the strongest gomoku engine without a net (README)
+    engine.playouts = 0;        // the manager's clock decides
     engine.seconds = 0;
   }
 };
@@ -35,7 +36,7 @@ std::size_t tree_memory_cap(const EngineSettings& e, const gomocup::MoveBudget& 
   return cap;
 }
 
-// The brain's search (UCT, or Arbor-Zero, which plays the board its net
+// The brain's search (threats, UCT, or Arbor-Zero, which plays the board its net
 // was trained on only: another START gets ERROR from the net's check, and
 // the brain goes on), the tree kept between moves. A new board's rules or
 // memory limit build the search anew.
@@ -131,6 +132,7 @@ Command add_gomocup_command(CLI::App& parent) {
   return {app, [cfg, options] {
             options->resolve();
             if (options->print_config_if_requested()) return 0;
+            note_given_options(*options, cfg->engine, "");
             check_plays(cfg->engine, gomoku::State::kName);
             SearchEngines::check_files_given(cfg->engine);
             if (searches_with_nets(cfg->engine)) {

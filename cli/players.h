@@ -17,6 +17,7 @@ struct EngineSettings : SearchOptions {
   int playouts = 10000;        // per move; 0: no playout limit
   double seconds = 0.0;        // per move; 0: no time limit
   bool c_uct_given = false;    // set by the user: the Stratego bots otherwise keep their own
+  bool c_puct_given = false;   // set by the user: the threats engine otherwise keeps its own
   std::string model;           // zero: the weight file; alphago: the SL policy net
   std::string value_model;     // alphago: the value net
   std::string rollout_model;   // alphago: the fast rollout policy

@@ -145,6 +145,23 @@ struct PureMctsSearch {
   }
 };
 
+// The hand-made gomoku engine: the threat patterns' priors under PUCT, a
+// leaf expanded at its first visit, its value by one threat-aware rollout.
+struct ThreatsSearch {
+  static constexpr std::string_view name = "threats";
+  // Rollout values are noisier than a net's: more exploration pays (at 0.2 s
+  // a move, 68% for 3 against the nets' 1.5, even between 3 and 6).
+  static constexpr float kCPuct = 3.0f;
+  static void use_shipped_go9_nets(EngineSettings&) {}
+  static void check_files_given(const EngineSettings&) {}
+  template <Game S, class Make>
+  static SearchMade<Make> build(const EngineSettings& e, const S&, Make& make) {
+    SearchConfig config = puct_config_of(e);
+    if (!e.c_puct_given) config.c_puct = kCPuct;
+    return make(config, HeuristicPriorRolloutEvaluator{}, std::shared_ptr<const void>());
+  }
+};
+
 struct ZeroSearch {
   static constexpr std::string_view name = "zero";
   static void use_shipped_go9_nets(EngineSettings& e) {
@@ -221,7 +238,8 @@ struct SearchEngineRegistry {
     ((e.engine == Engines::name ? Engines::check_files_given(e) : void()), ...);
   }
 };
-using SearchEngines = SearchEngineRegistry<UctSearch, PureMctsSearch, ZeroSearch, AlphaGoSearch>;
+using SearchEngines =
+    SearchEngineRegistry<UctSearch, PureMctsSearch, ThreatsSearch, ZeroSearch, AlphaGoSearch>;
 
 // The search the engine `e` names, built for a game like `example`; see
 // SearchEngineRegistry::build. The one place an engine name becomes a search.

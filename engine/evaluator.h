@@ -29,6 +29,24 @@ struct RolloutEvaluator {
   }
 };
 
+// Priors from the game's own hand-made move scores (gomoku: its threat
+// patterns, `state.move_priors(actions, priors)`; uniform for a game
+// without them) and the value of one of its playouts: PUCT without a net.
+struct HeuristicPriorRolloutEvaluator {
+  static constexpr bool kGivesPriors = true;
+  template <Game S>
+  Returns evaluate(const S& state, const ActionList& actions, std::span<float> priors, Rng& rng) {
+    if (!priors.empty()) {
+      if constexpr (requires { state.move_priors(actions, priors); }) {
+        state.move_priors(actions, priors);
+      } else {
+        for (float& x : priors) x = 1.0f / static_cast<float>(actions.size());
+      }
+    }
+    return random_playout(state, rng);
+  }
+};
+
 // Value by one uniform random playout, ignoring the game's own (tactical)
 // playout: pure MCTS, the yardstick an engine's tactics are measured by.
 struct UniformRolloutEvaluator {

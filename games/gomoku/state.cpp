@@ -86,6 +86,24 @@ void CellSet::erase(int c) {
 State::State(const Rules& rules) : rules_(rules) {
   const std::string problem = rules.validate();
   ARBOR_CHECK(problem.empty());
+  lines_ = &line_table(rules.exact_five);
+  // The edge blocks lines as a stone would: off-board neighbours are walls.
+  const int w = rules.width, h = rules.height;
+  for (int c = 0; c < w * h; ++c) {
+    const int x = c % w, y = c / w;
+    for (int d = 0; d < 4; ++d) {
+      std::uint16_t key = 0;
+      for (int off = -5; off <= 5; ++off) {
+        if (off == 0) continue;
+        const int nx = x + off * kDx[d], ny = y + off * kDy[d];
+        if (nx < 0 || nx >= w || ny < 0 || ny >= h)
+          key = static_cast<std::uint16_t>(key + kLineBlocked * line_place(off));
+      }
+      for (int p = 0; p < 2; ++p)
+        line_keys_[static_cast<std::size_t>(p)][static_cast<std::size_t>(c)]
+                  [static_cast<std::size_t>(d)] = key;
+    }
+  }
   hash_ = compute_hash();
 }
 
@@ -107,31 +125,63 @@ bool State::is_legal(Action a) const {
   return !is_terminal() && a >= 0 && a < num_actions() && cells_[static_cast<std::size_t>(a)] == 0;
 }
 
-int State::run(int x, int y, int dx, int dy, int colour) const {
-  int n = 0;
-  for (x += dx, y += dy; x >= 0 && x < rules_.width && y >= 0 && y < rules_.height &&
-                         cells_[static_cast<std::size_t>(y * rules_.width + x)] == colour;
-       x += dx, y += dy)
-    ++n;
-  return n;
+namespace {
+
+void count_shape(CellThreats& t, LineShape shape) {
+  switch (shape) {
+    case LineShape::kFive:
+      ++t.fives;
+      break;
+    case LineShape::kOpenFour:
+      ++t.open_fours;
+      ++t.fours;
+      break;
+    case LineShape::kFour:
+      ++t.fours;
+      break;
+    case LineShape::kOpenThree:
+      ++t.open_threes;
+      break;
+    case LineShape::kThree:
+      ++t.threes;
+      break;
+    case LineShape::kNone:
+      break;
+  }
 }
 
-bool State::makes_five_along(int cell, int colour, int d) const {
-  const int x = cell % rules_.width, y = cell / rules_.width;
-  const int n = 1 + run(x, y, kDx[d], kDy[d], colour) + run(x, y, -kDx[d], -kDy[d], colour);
-  return rules_.exact_five ? n == 5 : n >= 5;
+void set_member(CellSet& set, int cell, bool in) {
+  if (in) {
+    set.insert(cell);
+  } else {
+    set.erase(cell);
+  }
 }
 
-void State::refresh_five(int cell, int d) {
+}  // namespace
+
+CellThreats State::threats_at(Action cell, int player) const {
+  CellThreats t;
+  if (cells_[static_cast<std::size_t>(cell)] != 0) return t;
+  const auto& keys = line_keys_[static_cast<std::size_t>(player)][static_cast<std::size_t>(cell)];
+  for (int d = 0; d < 4; ++d) {
+    const LineInfo info = (*lines_)[keys[static_cast<std::size_t>(d)]];
+    t.room = static_cast<std::uint8_t>(t.room + info.room);
+    count_shape(t, info.shape);
+  }
+  return t;
+}
+
+void State::refresh_sets(int cell) {
   for (int p = 0; p < 2; ++p) {
-    auto& mask = five_dirs_[static_cast<std::size_t>(p)][static_cast<std::size_t>(cell)];
-    const auto bit = static_cast<std::uint8_t>(1u << d);
-    mask = static_cast<std::uint8_t>(makes_five_along(cell, p + 1, d) ? mask | bit : mask & ~bit);
-    if (mask) {
-      fives_[static_cast<std::size_t>(p)].insert(cell);
-    } else {
-      fives_[static_cast<std::size_t>(p)].erase(cell);
-    }
+    CellThreats t;
+    for (LineShape shape : shapes_[static_cast<std::size_t>(p)][static_cast<std::size_t>(cell)])
+      count_shape(t, shape);
+    const auto q = static_cast<std::size_t>(p);
+    set_member(fives_[q], cell, t.fives > 0);
+    set_member(fours_[q], cell, t.fours > 0);
+    set_member(wins_[q], cell, t.wins());
+    set_member(threes_[q], cell, t.open_threes > 0);
   }
 }
 
@@ -143,28 +193,36 @@ void State::apply(Action a) {
   cells_[static_cast<std::size_t>(a)] = static_cast<std::int8_t>(colour);
   hash_ ^= stone_key(a, colour) ^ kWhiteToMoveKey;
   history_.push_back(static_cast<std::int16_t>(a));
-  if (five_dirs_[static_cast<std::size_t>(to_move_)][static_cast<std::size_t>(a)] != 0)
-    winner_ = to_move_;
-  for (int p = 0; p < 2; ++p) {
-    five_dirs_[static_cast<std::size_t>(p)][static_cast<std::size_t>(a)] = 0;
-    fives_[static_cast<std::size_t>(p)].erase(a);
-  }
+  for (LineShape shape : shapes_[static_cast<std::size_t>(to_move_)][static_cast<std::size_t>(a)])
+    if (shape == LineShape::kFive) winner_ = to_move_;
   candidates_.erase(a);
-  // Only the first empty cell of each ray can see its line change: a run
-  // stops at an empty cell, so cells beyond it do not reach this stone.
+  for (int p = 0; p < 2; ++p) {
+    const auto q = static_cast<std::size_t>(p);
+    fives_[q].erase(a);
+    fours_[q].erase(a);
+    wins_[q].erase(a);
+    threes_[q].erase(a);
+  }
+  // The new stone is one digit of the line key of every cell within five
+  // of it on its four lines; each such cell lies on one of those lines only.
+  const auto me = static_cast<std::size_t>(to_move_), them = static_cast<std::size_t>(1 - to_move_);
   for (int d = 0; d < 4; ++d) {
-    for (int sign = -1; sign <= 1; sign += 2) {
-      int cx = x, cy = y;
-      for (int k = 0; k < 6; ++k) {
-        cx += sign * kDx[d];
-        cy += sign * kDy[d];
-        if (cx < 0 || cx >= w || cy < 0 || cy >= h) break;
-        const int c = cy * w + cx;
-        if (cells_[static_cast<std::size_t>(c)] == 0) {
-          refresh_five(c, d);
-          break;
-        }
-      }
+    const auto dir = static_cast<std::size_t>(d);
+    for (int off = -5; off <= 5; ++off) {
+      if (off == 0) continue;
+      const int nx = x - off * kDx[d], ny = y - off * kDy[d];  // the stone is `off` from (nx, ny)
+      if (nx < 0 || nx >= w || ny < 0 || ny >= h) continue;
+      const auto n = static_cast<std::size_t>(ny * w + nx);
+      auto& own = line_keys_[me][n][dir];
+      auto& other = line_keys_[them][n][dir];
+      own = static_cast<std::uint16_t>(own + kLineOwn * line_place(off));
+      other = static_cast<std::uint16_t>(other + kLineBlocked * line_place(off));
+      if (cells_[n] != 0) continue;
+      const LineShape own_shape = (*lines_)[own].shape, other_shape = (*lines_)[other].shape;
+      if (own_shape == shapes_[me][n][dir] && other_shape == shapes_[them][n][dir]) continue;
+      shapes_[me][n][dir] = own_shape;
+      shapes_[them][n][dir] = other_shape;
+      refresh_sets(static_cast<int>(n));
     }
   }
   for (int ny = std::max(0, y - 2); ny <= std::min(h - 1, y + 2); ++ny)
@@ -222,33 +280,145 @@ void State::candidate_actions(ActionList& out) const {
   std::sort(out.begin(), out.end());
 }
 
+void State::move_priors(const ActionList& actions, std::span<float> priors) const {
+  ARBOR_CHECK_EQ(priors.size(), actions.size());
+  const int me = to_move_, them = 1 - to_move_;
+  float total = 0.0f;
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    const CellThreats mine = threats_at(actions[i], me), theirs = threats_at(actions[i], them);
+    // Weights by hand: making a threat counts a little more than stopping one.
+    float score =
+        1.0f + 0.3f * static_cast<float>(mine.room) + 0.2f * static_cast<float>(theirs.room);
+    score += 8.0f * static_cast<float>(mine.fours) + 6.0f * static_cast<float>(mine.open_threes) +
+             2.0f * static_cast<float>(mine.threes);
+    score += 4.0f * static_cast<float>(theirs.fours) +
+             5.0f * static_cast<float>(theirs.open_threes) +
+             1.5f * static_cast<float>(theirs.threes);
+    if (mine.fours + mine.open_threes >= 2) score += 20.0f;  // a four-three or a double three
+    if (theirs.fours + theirs.open_threes >= 2) score += 12.0f;
+    priors[i] = score;
+    total += score;
+  }
+  for (float& p : priors) p /= total;
+}
+
 void State::search_actions(ActionList& out) const {
   out.clear();
   if (is_terminal()) return;
-  for (const CellSet* forced : {&fives_[static_cast<std::size_t>(to_move_)],
-                                &fives_[static_cast<std::size_t>(1 - to_move_)]}) {
+  const auto me = static_cast<std::size_t>(to_move_), them = static_cast<std::size_t>(1 - to_move_);
+  for (const CellSet* forced : {&fives_[me], &fives_[them], &wins_[me]}) {
     if (forced->empty()) continue;
     for (int i = 0; i < forced->size(); ++i) out.push_back((*forced)[i]);
     std::sort(out.begin(), out.end());
     return;
   }
+  if (!wins_[them].empty()) {
+    threat_defences(out);
+    return;
+  }
   candidate_actions(out);
 }
 
+void State::threat_defences(ActionList& out) const {
+  out.clear();
+  const int w = rules_.width, h = rules_.height;
+  const int them = 1 - to_move_;
+  const CellSet& threats = wins_[static_cast<std::size_t>(them)];
+  // Whether a stone of the mover on `m` leaves `cell` no longer a winning
+  // cell of the opponent: only the line through both changes.
+  const auto still_wins = [&](int cell, int m) {
+    if (cell == m) return false;
+    const int cx = cell % w, cy = cell / w, mx = m % w, my = m / w;
+    CellThreats t;
+    const auto& keys = line_keys_[static_cast<std::size_t>(them)][static_cast<std::size_t>(cell)];
+    for (int d = 0; d < 4; ++d) {
+      std::uint16_t key = keys[static_cast<std::size_t>(d)];
+      for (int off = -5; off <= 5; ++off)
+        if (off != 0 && cx + off * kDx[d] == mx && cy + off * kDy[d] == my)
+          key = static_cast<std::uint16_t>(key + kLineBlocked * line_place(off));
+      switch ((*lines_)[key].shape) {
+        case LineShape::kFive:
+        case LineShape::kOpenFour:
+          return true;
+        case LineShape::kFour:
+          ++t.fours;
+          break;
+        default:
+          break;
+      }
+    }
+    return t.fours >= 2;
+  };
+  // A defence lies on a line of some threat, within five of it.
+  std::array<bool, kMaxCells> seen{};
+  const auto consider = [&](int m) {
+    if (seen[static_cast<std::size_t>(m)]) return;
+    seen[static_cast<std::size_t>(m)] = true;
+    if (cells_[static_cast<std::size_t>(m)] != 0) return;
+    bool defends = fours_[static_cast<std::size_t>(to_move_)].contains(m);
+    if (!defends) {
+      defends = true;
+      for (int i = 0; i < threats.size() && defends; ++i)
+        if (still_wins(threats[i], m)) defends = false;
+    }
+    if (defends) out.push_back(m);
+  };
+  for (int i = 0; i < threats.size(); ++i) {
+    const int t = threats[i], tx = t % w, ty = t / w;
+    consider(t);
+    for (int d = 0; d < 4; ++d)
+      for (int off = -5; off <= 5; ++off) {
+        const int nx = tx + off * kDx[d], ny = ty + off * kDy[d];
+        if (off != 0 && nx >= 0 && nx < w && ny >= 0 && ny < h) consider(ny * w + nx);
+      }
+  }
+  // The mover's fours anywhere on the board also hold the threat off.
+  const CellSet& mine = fours_[static_cast<std::size_t>(to_move_)];
+  for (int i = 0; i < mine.size(); ++i) consider(mine[i]);
+  // No defence (two threats no stone stops): every move loses, and taking
+  // one of the threat cells is the one that makes the opponent show it.
+  if (out.empty())
+    for (int i = 0; i < threats.size(); ++i) out.push_back(threats[i]);
+  std::sort(out.begin(), out.end());
+}
+
 Returns State::playout(Rng& rng) {
+  const auto pick = [&rng](const CellSet& set) {
+    return set[static_cast<int>(rng.uniform(static_cast<std::uint32_t>(set.size())))];
+  };
   while (!is_terminal()) {
-    const CellSet& mine = fives_[static_cast<std::size_t>(to_move_)];
-    const CellSet& theirs = fives_[static_cast<std::size_t>(1 - to_move_)];
-    Action a;
-    if (!mine.empty()) {
-      a = mine[0];
-    } else if (!theirs.empty()) {
-      a = theirs[static_cast<int>(rng.uniform(static_cast<std::uint32_t>(theirs.size())))];
-    } else if (!candidates_.empty()) {
-      a = candidates_[static_cast<int>(
-          rng.uniform(static_cast<std::uint32_t>(candidates_.size())))];
+    const auto me = static_cast<std::size_t>(to_move_),
+               them = static_cast<std::size_t>(1 - to_move_);
+    Action a = kNoAction;
+    if (!fives_[me].empty()) {
+      a = fives_[me][0];
+    } else if (!fives_[them].empty()) {
+      a = pick(fives_[them]);
+    } else if (!wins_[me].empty()) {
+      a = pick(wins_[me]);
+    } else if (!wins_[them].empty()) {
+      // Taking the opponent's winning cell is the usual defence, not the only one.
+      a = pick(wins_[them]);
     } else {
-      a = (rules_.height / 2) * rules_.width + rules_.width / 2;  // the empty board
+      // Mostly the moves a player would look at first: its own fours and
+      // open threes, and the opponent's open threes to stop.
+      switch (rng.uniform(4)) {
+        case 0:
+          if (!fours_[me].empty()) a = pick(fours_[me]);
+          break;
+        case 1:
+          if (!threes_[me].empty()) a = pick(threes_[me]);
+          break;
+        case 2:
+          if (!threes_[them].empty()) a = pick(threes_[them]);
+          break;
+        default:
+          break;
+      }
+      if (a == kNoAction)
+        a = candidates_.empty()
+                ? (rules_.height / 2) * rules_.width + rules_.width / 2  // the empty board
+                : pick(candidates_);
     }
     apply(a);
   }

@@ -11,14 +11,17 @@
 //
 // The state keeps, incrementally, what tactics need every move: for each
 // player the cells where a stone would make five (so neither a rollout nor
-// the search ever misses a win in one or a forced block), and the cells
-// within two of a stone (where nearly every good move is).
+// the search ever misses a win in one or a forced block), each empty cell's
+// four lines as pattern keys (games/gomoku/patterns.h) and from them the
+// cells where a stone makes a four, a winning four or an open three, and
+// the cells within two of a stone (where nearly every good move is).
 #pragma once
 
 #include <array>
 #include <cstdint>
 
 #include "games/game.h"
+#include "games/gomoku/patterns.h"
 
 namespace arbor::gomoku {
 
@@ -92,15 +95,28 @@ class State : public PerfectInformation<State> {
   std::string to_string() const;
   bool operator==(const State&) const = default;
 
-  // What the search expands and the rollout draws from: the winning cells
-  // if the mover has one; else the cells that block the opponent's five
-  // (every other move loses at once); else the empty cells within two of a
-  // stone (the centre on an empty board).
+  // What the search expands: the winning cells if the mover has one; else
+  // the cells that block the opponent's five (every other move loses at
+  // once); else the mover's open fours and double fours (each wins); else,
+  // when the opponent threatens one, the defences (threat_defences); else
+  // the empty cells within two of a stone (the centre on an empty board).
   void search_actions(ActionList& out) const;
+  // When the opponent has a cell that would make an open four or a double
+  // four (and no five to make): the moves that do not lose to it at once,
+  // the mover's fours and every cell after which the opponent has no such
+  // cell left. Every other move lets the opponent make it, and a four or a
+  // five is then the only answer, so the list is complete. When nothing
+  // defends (two threats apart), the opponent's winning cells.
+  void threat_defences(ActionList& out) const;
   // The empty cells within two of a stone (the centre on an empty board).
   void candidate_actions(ActionList& out) const;
+  // A hand-made policy over `actions` (summing to 1): what a stone there
+  // makes for the mover and takes from the opponent, fours and open threes
+  // above closed threes above room to grow.
+  void move_priors(const ActionList& actions, std::span<float> priors) const;
   // A threat-aware random game to the end: win now, else block a five,
-  // else a random candidate cell.
+  // else make a winning four, else block the opponent's, else mostly a
+  // four or an open three to make or to stop, else a random candidate.
   Returns playout(Rng& rng);
 
   // A win by continuous fours for the mover, if a bounded search finds one
@@ -112,8 +128,19 @@ class State : public PerfectInformation<State> {
 
   // Cells where `player`'s stone would make five (under the rules).
   const CellSet& five_points(int player) const { return fives_[static_cast<std::size_t>(player)]; }
-  // What `player`'s stone on the empty cell would make (best line).
+  // What `player`'s stone on the empty cell would make (best line), by
+  // scanning its lines (the tables below are the fast way).
   Threat threat_at(Action cell, int player) const;
+  // The same over all four lines, from the pattern keys.
+  CellThreats threats_at(Action cell, int player) const;
+  // Empty cells where `player`'s stone makes a four (or better) on some line.
+  const CellSet& four_points(int player) const { return fours_[static_cast<std::size_t>(player)]; }
+  // Empty cells where it makes an open four or two fours: a five next.
+  const CellSet& win_points(int player) const { return wins_[static_cast<std::size_t>(player)]; }
+  // Empty cells where it makes an open three on some line.
+  const CellSet& three_points(int player) const {
+    return threes_[static_cast<std::size_t>(player)];
+  }
 
   const Rules& rules() const { return rules_; }
   int width() const { return rules_.width; }
@@ -127,17 +154,18 @@ class State : public PerfectInformation<State> {
   static std::string player_name(int player) { return player == 0 ? "Black" : "White"; }
 
  private:
-  // Stones of `colour` in a row from (x, y) stepping (dx, dy), not counting
-  // the start cell.
-  int run(int x, int y, int dx, int dy, int colour) const;
-  bool makes_five_along(int cell, int colour, int dir) const;
-  void refresh_five(int cell, int dir);
+  // The cell's memberships in the threat sets, from its line shapes.
+  void refresh_sets(int cell);
 
   Rules rules_;
   std::array<std::int8_t, kMaxCells> cells_{};
-  // Bit d: a stone of the player here completes five along direction d.
-  std::array<std::array<std::uint8_t, kMaxCells>, 2> five_dirs_{};
   std::array<CellSet, 2> fives_;
+  const LineTable* lines_ = nullptr;
+  // [player][cell][direction]: the cell's line as the player sees it.
+  std::array<std::array<std::array<std::uint16_t, 4>, kMaxCells>, 2> line_keys_{};
+  // [player][cell][direction]: the shape its key reads to (kept for empty cells).
+  std::array<std::array<std::array<LineShape, 4>, kMaxCells>, 2> shapes_{};
+  std::array<CellSet, 2> fours_, wins_, threes_;
   CellSet candidates_;  // empty cells within two (Chebyshev) of a stone
   FixedVector<std::int16_t, kMaxCells> history_;
   int to_move_ = 0;

@@ -1,12 +1,10 @@
 #include "games/gomoku/vcf.h"
 
 #include <algorithm>
+#include <unordered_map>
 
 namespace arbor::gomoku {
 namespace {
-
-constexpr int kDx[4] = {1, 0, 1, 1};
-constexpr int kDy[4] = {0, 1, 1, -1};
 
 struct Search {
   const VcfLimits& limits;
@@ -38,47 +36,103 @@ struct Search {
   }
 };
 
-}  // namespace
+// AND-OR search over threats: the attacker picks a four or an open three,
+// the defender must answer every one of its defences.
+struct ThreatSearch {
+  const VctLimits& limits;
+  int attacker;
+  long nodes = 0;
+  // Attacker-to-move positions: +1 won; -d not won within d threats.
+  std::unordered_map<std::uint64_t, int> seen;
 
-std::vector<Action> four_moves(const State& s) {
-  const int w = s.width(), h = s.height();
-  const int own = s.to_move() + 1;
-  std::vector<Action> out;
-  for (int d = 0; d < 4; ++d) {
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const int ex = x + 4 * kDx[d], ey = y + 4 * kDy[d];
-        if (ex < 0 || ex >= w || ey < 0 || ey >= h) continue;
-        int mine = 0, empty = 0;
-        Action gaps[5];
-        for (int k = 0; k < 5; ++k) {
-          const int cx = x + k * kDx[d], cy = y + k * kDy[d];
-          const int v = s.cell(cx, cy);
-          if (v == own) {
-            ++mine;
-          } else if (v == 0) {
-            gaps[empty++] = cy * w + cx;
-          } else {
-            break;
-          }
-        }
-        if (mine == 3 && empty == 2) out.insert(out.end(), gaps, gaps + 2);
+  bool over_budget() { return ++nodes > limits.max_nodes; }
+
+  // The attacker is to move in `s`.
+  bool wins(const State& s, int depth) {
+    const int me = s.to_move(), them = 1 - me;
+    if (!s.five_points(me).empty()) return true;
+    if (!s.five_points(them).empty()) return false;  // a forced block: not this search's line
+    if (!s.win_points(me).empty()) return true;      // an open four or a double four
+    if (depth == 0) return false;
+    const auto it = seen.find(s.hash());
+    if (it != seen.end() && (it->second > 0 || -it->second >= depth)) return it->second > 0;
+    bool won = false;
+    ActionList moves = four_moves(s);
+    // An open three threatens too slowly while the defender has one of its own.
+    if (depth >= 2 && s.win_points(them).empty()) {
+      const CellSet& threes = s.three_points(me);
+      for (int i = 0; i < threes.size(); ++i)
+        if (!s.four_points(me).contains(threes[i])) moves.push_back(threes[i]);
+    }
+    for (Action c : moves) {
+      if (over_budget()) break;
+      State t = s;
+      t.apply(c);
+      if (defender_loses(t, depth - 1)) {
+        won = true;
+        break;
       }
     }
+    if (nodes <= limits.max_nodes || won) seen[s.hash()] = won ? 1 : -depth;
+    return won;
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
+
+  // The defender is to move in `t`, just threatened.
+  bool defender_loses(const State& t, int depth) {
+    if (t.is_terminal()) return t.winner() == attacker;
+    const int def = t.to_move();
+    if (!t.five_points(def).empty()) return false;
+    const CellSet& fives = t.five_points(attacker);
+    if (fives.size() >= 2) return true;
+    if (fives.size() == 1) {
+      State u = t;
+      u.apply(fives[0]);
+      return !u.is_terminal() && wins(u, depth);
+    }
+    if (t.win_points(attacker).empty()) return false;  // the move threatened nothing
+    ActionList defences;
+    t.threat_defences(defences);
+    for (Action m : defences) {
+      if (over_budget()) return false;
+      State u = t;
+      u.apply(m);
+      if (u.is_terminal()) return false;
+      const CellSet& counter = u.five_points(def);
+      if (counter.empty()) {
+        if (!wins(u, depth)) return false;
+        continue;
+      }
+      // The defender's four: the attacker blocks it (or wins at once), and
+      // the defender faces the threat again.
+      if (!u.five_points(attacker).empty()) continue;
+      if (counter.size() >= 2) return false;
+      State v = u;
+      v.apply(counter[0]);
+      if (v.is_terminal() || !defender_loses(v, depth)) return false;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+ActionList four_moves(const State& s) {
+  const CellSet& fours = s.four_points(s.to_move());
+  ActionList out;
+  for (int i = 0; i < fours.size(); ++i) out.push_back(fours[i]);
+  std::sort(out.begin(), out.end());  // the order of play, not of the set's history
   return out;
 }
 
 std::optional<Action> State::forced_win() const {
-  // About a tenth of a second at most on 15x15: cheap next to a move's search.
-  return find_vcf(*this, VcfLimits{10, 20'000}).move;
+  // Some hundredths of a second on 15x15: cheap next to a move's search.
+  if (const auto vcf = find_vcf(*this, VcfLimits{12, 20'000}).move) return vcf;
+  return find_vct(*this, VctLimits{5, 20'000}).move;
 }
 
 bool State::quick_forced_win() const {
-  // A few hundred positions: most expansions have no four to try at all.
-  return find_vcf(*this, VcfLimits{6, 300}).move.has_value();
+  // A few hundred positions: most expansions have no four or three to try.
+  return find_vct(*this, VctLimits{3, 300}).move.has_value();
 }
 
 VcfResult find_vcf(const State& s, const VcfLimits& limits) {
@@ -96,6 +150,38 @@ VcfResult find_vcf(const State& s, const VcfLimits& limits) {
   for (int depth = 1; depth <= limits.max_fours && search.nodes <= limits.max_nodes; ++depth) {
     for (Action c : four_moves(s)) {
       if (search.attack(s, c, depth)) {
+        r.move = c;
+        r.nodes = search.nodes;
+        return r;
+      }
+    }
+  }
+  r.nodes = search.nodes;
+  return r;
+}
+
+}  // namespace arbor::gomoku
+
+namespace arbor::gomoku {
+
+VcfResult find_vct(const State& s, const VctLimits& limits) {
+  VcfResult r = find_vcf(s, VcfLimits{limits.max_threats + 4, limits.max_nodes / 4});
+  if (r.move || s.is_terminal() || !s.five_points(1 - s.to_move()).empty()) return r;
+  ThreatSearch search{limits, s.to_move(), 0, {}};
+  search.nodes = r.nodes;
+  const int me = s.to_move();
+  for (int depth = 2; depth <= limits.max_threats && search.nodes <= limits.max_nodes; ++depth) {
+    ActionList moves = four_moves(s);
+    if (s.win_points(1 - me).empty()) {
+      const CellSet& threes = s.three_points(me);
+      for (int i = 0; i < threes.size(); ++i)
+        if (!s.four_points(me).contains(threes[i])) moves.push_back(threes[i]);
+    }
+    for (Action c : moves) {
+      if (search.over_budget()) break;
+      State t = s;
+      t.apply(c);
+      if (search.defender_loses(t, depth - 1)) {
         r.move = c;
         r.nodes = search.nodes;
         return r;

@@ -100,6 +100,11 @@ template <class E = RolloutEvaluator>
 SearchSummary search_summary(const State& s, int playouts, std::uint64_t seed,
                              bool game_tactics = true) {
   SearchConfig c;
+  if constexpr (E::kGivesPriors) {  // as the threats engine searches
+    c.rule = SelectionRule::kPuct;
+    c.c_puct = 3.0f;
+    c.expand_visits = 0;
+  }
   c.seed = seed;
   c.max_memory = std::size_t{256} << 20;
   c.game_tactics = game_tactics;
@@ -182,6 +187,28 @@ TEST(GomokuTactics, ProvesWinsByFoursInsideTheTree) {
   }
   EXPECT_EQ(positions, 6);
   EXPECT_GT(checked, 20);
+}
+
+State play(std::initializer_list<const char*> moves) {
+  State s(Rules{});
+  for (const char* m : moves) s.apply(*s.parse_action(m));
+  return s;
+}
+
+// The threats engine (PUCT on the patterns' priors): a double three is a
+// win by threats its root proves at once; an open three is met by one of
+// its defences, which are all the root expands.
+TEST(GomokuTactics, ThreatsEnginePlaysTheDoubleThreeAndMeetsAThree) {
+  const State fork = play({"h8", "a15", "i8", "o15", "j9", "a1", "j10", "o1"});
+  const SearchSummary won = search_summary<HeuristicPriorRolloutEvaluator>(fork, 200, 5);
+  EXPECT_EQ(fork.action_to_string(won.best_action()), "j8");
+  EXPECT_EQ(won.root_proven, 1);
+  const State three = play({"h8", "a1", "i8", "b1", "k8", "c1", "o15"});
+  const SearchSummary met = search_summary<HeuristicPriorRolloutEvaluator>(three, 300, 5);
+  std::set<std::string> expanded;
+  for (const ChildInfo& c : met.children) expanded.insert(three.action_to_string(c.action));
+  EXPECT_EQ(expanded, (std::set<std::string>{"d1", "e1", "g8", "j8", "l8"}));
+  EXPECT_TRUE(expanded.count(three.action_to_string(met.best_action())));
 }
 
 // Pure MCTS, the yardstick, knows none of this: facing a four it expands

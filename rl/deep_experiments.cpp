@@ -139,12 +139,15 @@ double start_state_bias(const Dqn& agent, double gamma) {
   return sum / kStarts;
 }
 
-SeedResult run_dqn(const DqnConfig& cfg, std::uint64_t seed) {
+// One training run, two nets: the last, and the best periodic evaluation's.
+std::pair<SeedResult, SeedResult> run_dqn(const DqnConfig& cfg, std::uint64_t seed) {
   Dqn agent(cfg, cartpole, seed);
   agent.train();
-  return {agent.curve(),
-          final_mean([&](const std::vector<double>& o) { return std::int64_t{agent.greedy(o)}; }),
-          start_state_bias(agent, cfg.gamma)};
+  const auto greedy = [&](const std::vector<double>& o) { return std::int64_t{agent.greedy(o)}; };
+  SeedResult last{agent.curve(), final_mean(greedy), start_state_bias(agent, cfg.gamma)};
+  agent.use_best();
+  SeedResult best{agent.curve(), final_mean(greedy), start_state_bias(agent, cfg.gamma)};
+  return {last, best};
 }
 
 ExperimentReport dqn_cartpole(const ExperimentConfig& c, bool double_dqn) {
@@ -152,14 +155,18 @@ ExperimentReport dqn_cartpole(const ExperimentConfig& c, bool double_dqn) {
   DqnConfig cfg;
   cfg.double_dqn = double_dqn;
   cfg.eval_every = 2500;
+  cfg.keep_best = true;
+  const std::string name = double_dqn ? "Double DQN" : "DQN";
   ExperimentReport r;
-  r.summary = std::string(double_dqn ? "Double DQN" : "DQN") +
+  r.summary = name +
               " on CartPole-v1 with rl-zoo's settings: 256x256 ReLU, Adam 2.3e-3, batch 64, "
               "replay 100k, learning from step 1,000, 128 gradient steps every 256 steps, target "
               "copied every 10 steps, eps 1 -> 0.04 over 16%, Huber loss, 50,000 steps; " +
               std::to_string(runs) +
-              " seeds, each evaluated greedily over 100 episodes (rl-zoo: 500 at 50k).";
-  r.chart = {r.summary.substr(0, r.summary.find(" with")) + ": greedy evaluation (10 episodes)",
+              " seeds, each run's last net and the net of its best periodic evaluation (10 "
+              "episodes every 2,500 steps, as SB3's EvalCallback keeps a best model) evaluated "
+              "greedily over 100 other episodes (rl-zoo: 500 at 50k).";
+  r.chart = {name + " on CartPole-v1: greedy evaluation (10 episodes)",
              "environment step",
              "mean return (mean of seeds)",
              {},
@@ -167,14 +174,21 @@ ExperimentReport dqn_cartpole(const ExperimentConfig& c, bool double_dqn) {
              510,
              720,
              420};
-  const Line line = run_seeds(double_dqn ? "Double DQN" : "DQN", c, runs, 0, 1,
-                              [&](std::uint64_t s) { return run_dqn(cfg, s); });
-  report(r, {line}, 475, 475, 500);
-  std::vector<double> bias;
-  for (const SeedResult& s : line.seeds) bias.push_back(s.start_bias);
-  r.checks.push_back(
-      {line.name + ": median over seeds of Q(start) less the return earned (reported)",
-       median(bias), -1e9, 1e9});
+  Line last{name + ", the last net", {}}, best{name + ", the best evaluation's net", {}};
+  for (int run = 0; run < runs; ++run) {
+    auto [l, b] = run_dqn(cfg, c.seed + static_cast<std::uint64_t>(run));
+    last.seeds.push_back(std::move(l));
+    best.seeds.push_back(std::move(b));
+    if (c.progress) c.progress(static_cast<double>(run + 1) / runs);
+  }
+  report(r, {last, best}, 475, 475, 500);
+  for (const Line* line : {&last, &best}) {
+    std::vector<double> bias;
+    for (const SeedResult& s : line->seeds) bias.push_back(s.start_bias);
+    r.checks.push_back(
+        {line->name + ": median over seeds of Q(start) less the return earned (reported)",
+         median(bias), -1e9, 1e9});
+  }
   return r;
 }
 

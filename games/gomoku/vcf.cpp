@@ -36,6 +36,19 @@ struct Search {
   }
 };
 
+// The attacker's fours, then (with `threes`) its open threes that are not
+// fours. An open three threatens too slowly while the defender has a
+// winning four of its own to make: the callers leave threes out then.
+ActionList threat_moves(const State& s, bool threes) {
+  ActionList moves = four_moves(s);
+  if (!threes) return moves;
+  const int me = s.to_move();
+  const CellSet& open = s.three_points(me);
+  for (int i = 0; i < open.size(); ++i)
+    if (!s.four_points(me).contains(open[i])) moves.push_back(open[i]);
+  return moves;
+}
+
 // AND-OR search over threats: the attacker picks a four or an open three,
 // the defender must answer every one of its defences.
 struct ThreatSearch {
@@ -57,14 +70,7 @@ struct ThreatSearch {
     const auto it = seen.find(s.hash());
     if (it != seen.end() && (it->second > 0 || -it->second >= depth)) return it->second > 0;
     bool won = false;
-    ActionList moves = four_moves(s);
-    // An open three threatens too slowly while the defender has one of its own.
-    if (depth >= 2 && s.win_points(them).empty()) {
-      const CellSet& threes = s.three_points(me);
-      for (int i = 0; i < threes.size(); ++i)
-        if (!s.four_points(me).contains(threes[i])) moves.push_back(threes[i]);
-    }
-    for (Action c : moves) {
+    for (Action c : threat_moves(s, depth >= 2 && s.win_points(them).empty())) {
       if (over_budget()) break;
       State t = s;
       t.apply(c);
@@ -160,10 +166,6 @@ VcfResult find_vcf(const State& s, const VcfLimits& limits) {
   return r;
 }
 
-}  // namespace arbor::gomoku
-
-namespace arbor::gomoku {
-
 VcfResult find_vct(const State& s, const VctLimits& limits) {
   VcfResult r = find_vcf(s, VcfLimits{limits.max_threats + 4, limits.max_nodes / 4});
   if (r.move || s.is_terminal() || !s.five_points(1 - s.to_move()).empty()) return r;
@@ -171,13 +173,7 @@ VcfResult find_vct(const State& s, const VctLimits& limits) {
   search.nodes = r.nodes;
   const int me = s.to_move();
   for (int depth = 2; depth <= limits.max_threats && search.nodes <= limits.max_nodes; ++depth) {
-    ActionList moves = four_moves(s);
-    if (s.win_points(1 - me).empty()) {
-      const CellSet& threes = s.three_points(me);
-      for (int i = 0; i < threes.size(); ++i)
-        if (!s.four_points(me).contains(threes[i])) moves.push_back(threes[i]);
-    }
-    for (Action c : moves) {
+    for (Action c : threat_moves(s, s.win_points(1 - me).empty())) {
       if (search.over_budget()) break;
       State t = s;
       t.apply(c);

@@ -16,6 +16,7 @@ Dqn::Dqn(const DqnConfig& config, EnvMaker<DiscreteControlEnv> make_env, std::ui
       actions_(static_cast<int>(env_->action_space().n())),
       q_({obs_size_, config.hidden, actions_, nn::Activation::kRelu, nn::Activation::kLinear}),
       target_(q_.config()),
+      best_(q_.config()),
       optimizer_(adam(config.learning_rate, config.max_grad_norm), q_.tensors()),
       replay_(config.buffer, obs_size_),
       rng_(seed) {
@@ -53,6 +54,13 @@ void Dqn::train_until(long steps) {
   curve_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+void Dqn::use_best() {
+  ARBOR_CHECK(config_.keep_best);
+  if (best_eval_ < 0) return;  // never evaluated: the net is the only one
+  q_.copy_weights_from(best_);
+  target_.copy_weights_from(best_);
+}
+
 void Dqn::episode() {
   std::vector<double> obs = env_->reset(seed_ + static_cast<std::uint64_t>(episodes_)).first;
   ++episodes_;
@@ -84,6 +92,10 @@ void Dqn::episode() {
           config_.eval_episodes, seed_ + kEvalSeedOffset);
       curve_.eval_step.push_back(steps_);
       curve_.eval_mean.push_back(ev.mean);
+      if (config_.keep_best && ev.mean > best_eval_) {
+        best_eval_ = ev.mean;
+        best_.copy_weights_from(q_);
+      }
     }
     if (r.terminated || r.truncated) {
       curve_.add_episode(steps_, ret, steps_ - begin);
@@ -142,6 +154,10 @@ Checkpoint Dqn::checkpoint() const {
                                                static_cast<std::uint64_t>(episodes_)});
   replay_.save(c, "replay.");
   save(c, "curve.", curve_);
+  if (config_.keep_best) {
+    save(c, "best.", best_);
+    c.put("best_eval", std::vector<double>{best_eval_});
+  }
   return c;
 }
 
@@ -155,6 +171,10 @@ void Dqn::restore(const Checkpoint& c) {
   episodes_ = static_cast<long>(counters[1]);
   replay_.load(c, "replay.");
   rl::restore(c, "curve.", curve_);
+  if (config_.keep_best) {
+    rl::restore(c, "best.", best_);
+    best_eval_ = c.doubles("best_eval", 1)[0];
+  }
 }
 
 }  // namespace arbor::rl

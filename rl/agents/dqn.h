@@ -37,6 +37,11 @@ struct DqnConfig {
   long total_steps = 50000;
   long eval_every = 0;  // 0: no periodic evaluation
   int eval_episodes = 10;
+  // Keep a copy of the Q-net of the best periodic evaluation (Stable-
+  // Baselines3's EvalCallback best model; use_best() takes it): on CartPole
+  // both DQNs swing between balancing to the end and falling late in
+  // training, so the last net is a draw of that swing. Needs eval_every.
+  bool keep_best = false;
 };
 
 class Dqn {
@@ -51,6 +56,10 @@ class Dqn {
   int greedy(const std::vector<double>& obs) const;
   double q_value(const std::vector<double>& obs, int action) const;
   double epsilon() const;
+  // The best periodic evaluation's mean return so far (keep_best), or -1.
+  double best_eval() const { return best_eval_; }
+  // keep_best: the Q-net (and the target) become the best evaluation's.
+  void use_best();
   const LearningCurve& curve() const { return curve_; }
   const nn::Mlp<float>& q_net() const { return q_; }
   long steps() const { return steps_; }
@@ -74,6 +83,8 @@ class Dqn {
   std::uint64_t seed_;
   int obs_size_, actions_;
   nn::Mlp<float> q_, target_;
+  nn::Mlp<float> best_;    // keep_best: the net of the best evaluation so far
+  double best_eval_ = -1;  // its mean return (returns are never negative here)
   nn::Optimizer optimizer_;
   ReplayBuffer replay_;
   Rng rng_;

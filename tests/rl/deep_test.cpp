@@ -7,6 +7,7 @@
 
 #include <functional>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -113,6 +114,53 @@ TEST(Dqn, ResumedFromACheckpointEqualsARunNeverStopped) {
   other.hidden = {16};
   Dqn wrong(other, cartpole, 9);
   EXPECT_THROW(wrong.restore(straight.checkpoint()), CheckpointError);
+}
+
+// keep_best keeps the net of the best periodic evaluation: taken after
+// training and evaluated on those episodes again, it scores the best of the
+// curve's evaluations (not the last); and it survives a checkpoint like the
+// rest of the run.
+TEST(Dqn, KeepBestKeepsTheNetOfTheBestEvaluation) {
+  DqnConfig c = small_dqn();
+  c.keep_best = true;
+  c.eval_every = 500;
+  c.eval_episodes = 5;
+  // A seed whose last evaluation is below its best, so that the test tells.
+  std::uint64_t seed = 0;
+  double best = 0;
+  std::unique_ptr<Dqn> straight;
+  for (std::uint64_t s = 1; s <= 20 && seed == 0; ++s) {
+    straight = std::make_unique<Dqn>(c, cartpole, s);
+    straight->train();
+    const std::vector<double>& evals = straight->curve().eval_mean;
+    ASSERT_EQ(evals.size(), 6u);
+    best = *std::max_element(evals.begin(), evals.end());
+    if (best > evals.back()) seed = s;
+  }
+  ASSERT_NE(seed, 0u);
+  EXPECT_EQ(straight->best_eval(), best);
+  straight->use_best();
+  auto env = cartpole();
+  const Evaluation again = evaluate<DiscreteControlEnv>(
+      *env, [&](const std::vector<double>& o) { return std::int64_t{straight->greedy(o)}; },
+      c.eval_episodes, seed + kEvalSeedOffset);
+  EXPECT_EQ(again.mean, best);
+
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "arbor_dqn_keep_best.ckpt").string();
+  {
+    Dqn first(c, cartpole, seed);
+    first.train_until(1500);
+    first.checkpoint().save(path);
+  }
+  Dqn resumed(c, cartpole, seed);
+  resumed.restore(Checkpoint::load(path));
+  resumed.train();
+  std::filesystem::remove(path);
+  EXPECT_EQ(resumed.best_eval(), best);
+  resumed.use_best();
+  for (std::size_t t = 0; t < straight->q_net().tensors().size(); ++t)
+    EXPECT_EQ(resumed.q_net().tensors()[t].value, straight->q_net().tensors()[t].value);
 }
 
 // The on-policy agents stopped at an update boundary (mid-episode for the

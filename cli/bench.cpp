@@ -138,6 +138,17 @@ int run_gomoku_bench(const GomokuBenchConfig& cfg) {
   const SearchSummary s = mcts.search(limits);
   std::printf("UCT from the empty board: %d playouts in %.2f s: %.0f playouts/s, %u nodes\n",
               s.playouts, s.seconds, s.playouts / s.seconds, s.nodes);
+  // The threats engine as `arbor gomocup` plays it, on one thread.
+  SearchConfig pc = sc;
+  pc.rule = SelectionRule::kPuct;
+  pc.c_puct = ThreatsSearch::kCPuct;
+  pc.expand_visits = 0;
+  Mcts<gomoku::State, HeuristicPriorRolloutEvaluator> threats(pc, HeuristicPriorRolloutEvaluator{});
+  threats.set_root(empty);
+  const SearchSummary t = threats.search(limits);
+  std::printf(
+      "threats engine from the empty board: %d playouts in %.2f s: %.0f playouts/s, %u nodes\n",
+      t.playouts, t.seconds, t.playouts / t.seconds, t.nodes);
   return 0;
 }
 

@@ -336,18 +336,9 @@ void State::threat_defences(ActionList& out) const {
       for (int off = -5; off <= 5; ++off)
         if (off != 0 && cx + off * kDx[d] == mx && cy + off * kDy[d] == my)
           key = static_cast<std::uint16_t>(key + kLineBlocked * line_place(off));
-      switch ((*lines_)[key].shape) {
-        case LineShape::kFive:
-        case LineShape::kOpenFour:
-          return true;
-        case LineShape::kFour:
-          ++t.fours;
-          break;
-        default:
-          break;
-      }
+      count_shape(t, (*lines_)[key].shape);
     }
-    return t.fours >= 2;
+    return t.fives > 0 || t.wins();
   };
   // A defence lies on a line of some threat, within five of it.
   std::array<bool, kMaxCells> seen{};

@@ -23,6 +23,7 @@ struct RlRunConfig {
   std::int64_t seed = 1;
   int runs = 0;
   int threads = 2;
+  bool client_processes = false;
   std::string out = "rl-results";
 };
 
@@ -57,6 +58,7 @@ int run_rl(const RlRunConfig& cfg) {
   ec.seed = static_cast<std::uint64_t>(cfg.seed);
   ec.runs = cfg.runs;
   ec.threads = cfg.threads;
+  ec.client_processes = cfg.client_processes;
   if (isatty(STDERR_FILENO)) {
     ec.progress = [](double done) {
       const int width = 30, filled = static_cast<int>(done * width + 0.5);
@@ -114,6 +116,8 @@ Command add_rl_command(CLI::App& parent) {
                1'000'000);
   options->add("threads", &cfg->threads, "Worker threads of the agents that have them (A3C)", 1,
                256);
+  options->add("client-processes", &cfg->client_processes,
+               "Federated experiments: each client in its own process (default: threads)");
   options->add("out", &cfg->out, "Folder for the CSV and the chart");
   return {app, [=] {
             if (was_given(*list)) {

@@ -18,6 +18,9 @@ struct ExperimentConfig {
   std::uint64_t seed = 1;
   int runs = 0;     // 0: the published number of runs
   int threads = 2;  // for the agents with worker threads (A3C)
+  // Federated experiments: each client in its own process instead of a
+  // thread (the same figures; the seeds then run one after another).
+  bool client_processes = false;
   // Called now and then with the share done (a progress bar on a terminal).
   std::function<void(double)> progress;
 };

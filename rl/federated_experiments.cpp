@@ -95,7 +95,7 @@ double mean_without(const std::vector<double>& v, std::size_t k) {
 }
 
 SeedOutcome run_seed(const DqnConfig& base, const std::vector<Client>& clients, int rounds,
-                     long local_steps, std::uint64_t seed) {
+                     long local_steps, std::uint64_t seed, ClientTransport transport) {
   SeedOutcome o;
   std::vector<EnvMaker<DiscreteControlEnv>> makers;
   for (const Client& c : clients) makers.push_back(c.make);
@@ -108,6 +108,7 @@ SeedOutcome run_seed(const DqnConfig& base, const std::vector<Client>& clients, 
   fc.local_steps = local_steps;
   fc.rounds = rounds;
   fc.threads = 1;  // seeds run side by side instead
+  fc.transport = transport;
   const FedAvgResult fed = fedavg_dqn(fc, makers, seed, [&](int, const nn::Mlp<float>& q) {
     o.federated.push_back(mean(of_net(q, kCurveEpisodes)));
   });
@@ -175,16 +176,25 @@ ExperimentReport fedavg_cartpole(const ExperimentConfig& c, int rounds, long loc
   DqnConfig dqn;
   dqn.hidden = {64, 64};
   // Seeds side by side, each run on one thread: the same figures whatever
-  // the thread count.
+  // the thread count. Client processes are forked from this thread alone
+  // (a fork copies only the calling thread), so their seeds run in turn.
   std::vector<SeedOutcome> outcomes(static_cast<std::size_t>(runs));
-  {
+  const ClientTransport transport =
+      c.client_processes ? ClientTransport::kProcesses : ClientTransport::kThreads;
+  if (c.client_processes) {
+    for (int run = 0; run < runs; ++run)
+      outcomes[static_cast<std::size_t>(run)] =
+          run_seed(dqn, clients, rounds, local_steps,
+                   c.seed + 1000 * static_cast<std::uint64_t>(run), transport);
+  } else {
     const int threads = std::max(1, std::min(c.threads, runs));
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t)
       pool.emplace_back([&, t] {
         for (int run = t; run < runs; run += threads)
-          outcomes[static_cast<std::size_t>(run)] = run_seed(
-              dqn, clients, rounds, local_steps, c.seed + 1000 * static_cast<std::uint64_t>(run));
+          outcomes[static_cast<std::size_t>(run)] =
+              run_seed(dqn, clients, rounds, local_steps,
+                       c.seed + 1000 * static_cast<std::uint64_t>(run), transport);
       });
     for (auto& th : pool) th.join();
   }
@@ -196,9 +206,10 @@ ExperimentReport fedavg_cartpole(const ExperimentConfig& c, int rounds, long loc
       "central learner on the pooled environments;\n" +
       std::to_string(rounds) + " rounds of " + std::to_string(local_steps) +
       " steps a client (the central learner: all the clients' steps, " + std::to_string(kClients) +
-      " times the batch), DQN 64x64 with rl-zoo's CartPole settings otherwise; " +
-      std::to_string(runs) + " seeds, each net evaluated greedily over " +
-      std::to_string(kFinalEpisodes) + " episodes on every client's environment.";
+      " times the batch), clients as " + (c.client_processes ? "processes" : "threads") +
+      ", DQN 64x64 with rl-zoo's CartPole settings otherwise; " + std::to_string(runs) +
+      " seeds, each net evaluated greedily over " + std::to_string(kFinalEpisodes) +
+      " episodes on every client's environment.";
   r.chart = {"FedAvg on CartPole clients: greedy return, mean over the clients' environments",
              "environment steps a client",
              "mean return (mean of seeds)",

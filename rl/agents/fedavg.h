@@ -3,8 +3,10 @@
 // from the others', learn locally; every `local_steps` environment steps a
 // server averages their Q-nets, weighted by the samples each collected in
 // the round, and sends the average back. Only weights travel: no
-// transition leaves a client. The clients of a round run on threads, each
-// with its own seed, so a run is the same whatever the thread count.
+// transition leaves a client. The clients of a round run on threads or,
+// as an option, each in its own process that talks to the server only in
+// weights over a socket; each has its own seed, so a run is the same
+// whatever the thread count and whichever the transport.
 #pragma once
 
 #include <functional>
@@ -23,11 +25,17 @@ namespace arbor::rl {
 void federated_average(std::span<const nn::Mlp<float>* const> nets, std::span<const double> weights,
                        nn::Mlp<float>& out);
 
+enum class ClientTransport {
+  kThreads,    // the clients' learners in this process, on `threads` threads
+  kProcesses,  // one forked process a client: its learner, environment and replay stay there
+};
+
 struct FedAvgConfig {
   DqnConfig dqn;            // every client's learner (dqn.total_steps is set from the rounds)
   long local_steps = 1000;  // environment steps a client takes between averagings
   int rounds = 50;
-  int threads = 2;
+  int threads = 2;  // kThreads only
+  ClientTransport transport = ClientTransport::kThreads;
 };
 
 struct FedAvgResult {
@@ -38,7 +46,10 @@ struct FedAvgResult {
 };
 
 // `on_round`, when set, sees each round's average as the clients get it
-// (for learning curves; it must not keep the reference).
+// (for learning curves; it must not keep the reference). With kProcesses a
+// client process that fails or dies ends the run with std::runtime_error
+// naming the client and the round; the other processes are stopped. Fork
+// from a single-threaded caller: a child gets only the forking thread.
 FedAvgResult fedavg_dqn(
     const FedAvgConfig& config, const std::vector<EnvMaker<DiscreteControlEnv>>& clients,
     std::uint64_t seed,

@@ -118,20 +118,101 @@ TEST(FedAvg, AFederatedDqnRunIsTheSameForASeedOnOneThreadOrTwo) {
   EXPECT_GE(ev.mean, 1.0);
 }
 
-TEST(FedAvgExperiment, EveryArmOnEveryClientTheSameWhateverTheThreads) {
+// Small clients for the transport tests: three CartPoles, 3 rounds of 200 steps.
+FedAvgConfig small_config() {
+  FedAvgConfig c;
+  c.dqn.hidden = {16};
+  c.dqn.learning_starts = 100;
+  c.dqn.train_freq = 4;
+  c.dqn.gradient_steps = 1;
+  c.dqn.buffer = 1000;
+  c.local_steps = 200;
+  c.rounds = 3;
+  return c;
+}
+
+std::vector<EnvMaker<DiscreteControlEnv>> three_poles() {
+  std::vector<EnvMaker<DiscreteControlEnv>> clients;
+  for (double length : {0.4, 0.6, 0.8})
+    clients.push_back([length] {
+      return std::make_unique<TimeLimit<CartPole>>(make_cartpole({1.0, 0.1, length}));
+    });
+  return clients;
+}
+
+TEST(FedAvg, ClientsAsProcessesGiveTheRunOfClientsAsThreads) {
+  FedAvgConfig c = small_config();
+  const auto clients = three_poles();
+  c.threads = 2;
+  const FedAvgResult threads = fedavg_dqn(c, clients, 5);
+  c.transport = ClientTransport::kProcesses;
+  std::vector<std::vector<float>> seen;
+  const FedAvgResult processes = fedavg_dqn(c, clients, 5, [&](int, const nn::Mlp<float>& q) {
+    const auto& v = q.tensors()[0].value;
+    seen.emplace_back(v.data(), v.data() + v.size());
+  });
+  EXPECT_EQ(processes.rounds, 3);
+  EXPECT_EQ(seen.size(), 3u);
+  EXPECT_NE(seen[0], seen[2]);  // the rounds moved the average
+  EXPECT_EQ(processes.client_steps, threads.client_steps);
+  for (long steps : processes.client_steps) EXPECT_GE(steps, 600);
+  ASSERT_EQ(processes.global->tensors().size(), threads.global->tensors().size());
+  for (std::size_t t = 0; t < threads.global->tensors().size(); ++t)
+    EXPECT_EQ(processes.global->tensors()[t].value, threads.global->tensors()[t].value);
+}
+
+// CartPole that fails after `steps` steps: a client whose process dies.
+class FailingCartPole : public TimeLimit<CartPole> {
+ public:
+  explicit FailingCartPole(long steps)
+      : TimeLimit<CartPole>(make_cartpole({1.0, 0.1, 0.5})), left_(steps) {}
+  StepResult<std::vector<double>> step(const std::int64_t& action) override {
+    if (--left_ < 0) throw std::runtime_error("the pole broke");
+    return TimeLimit<CartPole>::step(action);
+  }
+
+ private:
+  long left_;
+};
+
+TEST(FedAvg, AClientProcessThatDiesEndsTheRunWithItsNameAndRound) {
+  FedAvgConfig c = small_config();
+  c.transport = ClientTransport::kProcesses;
+  auto clients = three_poles();
+  // Client 2 fails in its second round (steps 201 to 400).
+  clients[1] = [] { return std::make_unique<FailingCartPole>(300); };
+  try {
+    fedavg_dqn(c, clients, 5);
+    FAIL() << "a dead client went unnoticed";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("client 2's process ended in round 2 (exit status 1)"), std::string::npos)
+        << what;
+  }
+  // The server is still usable: the healthy clients alone run to the end.
+  clients.erase(clients.begin() + 1);
+  EXPECT_EQ(fedavg_dqn(c, clients, 5).rounds, 3);
+}
+
+TEST(FedAvgExperiment, EveryArmOnEveryClientTheSameWhateverTheThreadsOrProcesses) {
   ExperimentConfig c;
   c.runs = 2;
   c.threads = 1;
   const ExperimentReport one = fedavg_cartpole(c, 3, 400);
   c.threads = 2;
   const ExperimentReport two = fedavg_cartpole(c, 3, 400);
+  c.client_processes = true;
+  const ExperimentReport forked = fedavg_cartpole(c, 3, 400);
   // Four clients x four figures, then eight over all clients.
   ASSERT_EQ(one.checks.size(), 4u * 4u + 8u);
   ASSERT_EQ(two.checks.size(), one.checks.size());
+  ASSERT_EQ(forked.checks.size(), one.checks.size());
   for (std::size_t i = 0; i < one.checks.size(); ++i) {
     EXPECT_EQ(one.checks[i].what, two.checks[i].what);
     EXPECT_EQ(one.checks[i].value, two.checks[i].value) << one.checks[i].what;
+    EXPECT_EQ(one.checks[i].value, forked.checks[i].value) << one.checks[i].what;
   }
+  EXPECT_NE(forked.summary.find("clients as processes"), std::string::npos);
   for (std::size_t i = 0; i < 16; ++i) {  // greedy CartPole returns: 1 to 500 steps
     EXPECT_GE(one.checks[i].value, 1.0) << one.checks[i].what;
     EXPECT_LE(one.checks[i].value, 500.0) << one.checks[i].what;

@@ -116,6 +116,7 @@ class Mcts {
     arena_full_.store(false);
     root_noised_ = false;
     root_tactics_done_ = false;
+    root_checked_.clear();
     gumbel_.active = false;
     root_value_known_ = false;
   }
@@ -148,6 +149,7 @@ class Mcts {
     root_state_ = next;
     root_noised_ = false;
     root_tactics_done_ = false;
+    root_checked_.clear();
     gumbel_.active = false;
     root_value_known_ = false;
     arena_full_.store(false);
@@ -195,6 +197,7 @@ class Mcts {
         playout(w);
         ++w.completed;
         if (limits.playouts > 0) --budget;
+        if (&w == &workers_[0] && w.completed % kRefuteEvery == 0) refute_root_choice();
       }
     };
     if (config_.threads == 1) {
@@ -591,6 +594,47 @@ class Mcts {
     }
   }
 
+  // The game's deep solver on the root move the search now prefers (gomoku:
+  // a win by fours or threats for the opponent after it). Expanded nodes
+  // get only the game's short check; the move about to be played deserves
+  // the long one, and a refuted move is marked lost, so the visits go to
+  // the others. Worker 0 alone, every kRefuteEvery of its playouts, each
+  // root child at most once: a search by playouts stays deterministic.
+  static constexpr int kRefuteEvery = 32;
+  void refute_root_choice() {
+    if constexpr (requires(const S& st) {
+                    { st.forced_win() } -> std::same_as<std::optional<Action>>;
+                  }) {
+      if (!config_.solver || !config_.game_tactics || !config_.refute_root) return;
+      Node& root = arena_[root_];
+      if (!root.expanded() || root.proven.load(std::memory_order_relaxed) != 0) return;
+      const std::uint32_t k = root.num_children;
+      if (root_checked_.size() != k) root_checked_.assign(k, 0);
+      std::uint32_t best = k;
+      for (std::uint32_t i = 0; i < k; ++i) {
+        const Node& c = arena_[root.first_child + i];
+        if (c.proven.load(std::memory_order_relaxed) != 0) continue;
+        if (best == k) {
+          best = i;
+          continue;
+        }
+        const Node& b = arena_[root.first_child + best];
+        if (c.visits() > b.visits() || (c.visits() == b.visits() && c.prior > b.prior)) best = i;
+      }
+      if (best == k || root_checked_[best]) return;
+      root_checked_[best] = 1;
+      Node& child = arena_[root.first_child + best];
+      S next = root_state_;
+      next.apply(static_cast<Action>(child.action));
+      if (next.is_terminal() || !next.forced_win()) return;
+      child.proven.store(-1, std::memory_order_relaxed);
+      bool all_lose = true;
+      for (std::uint32_t i = 0; all_lose && i < k; ++i)
+        all_lose = arena_[root.first_child + i].proven.load(std::memory_order_relaxed) < 0;
+      if (all_lose) root.proven.store(1, std::memory_order_relaxed);
+    }
+  }
+
   // The Gumbel root for a search of `budget` playouts: the root expanded,
   // the noise drawn, the m best children by noise + log prior considered
   // (proven losses last), and the halving schedule. Inactive without a
@@ -818,6 +862,7 @@ class Mcts {
   bool root_noised_ = false;
   bool root_noise_ = true;          // config_.dirichlet_epsilon applies (see set_root_noise)
   bool root_tactics_done_ = false;  // prove_root_tactics ran for this root
+  std::vector<char> root_checked_;  // root children refute_root_choice asked about
   // The evaluator's value of the root for its mover (Gumbel's v-hat).
   float root_value_ = 0.0f;
   bool root_value_known_ = false;

@@ -58,6 +58,10 @@ struct SearchConfig {
   // a win, else the forced blocks, else cells near stones) and its solver
   // at the root. Off, every legal move is expanded: pure MCTS.
   bool game_tactics = true;
+  // With the game's tactics and the solver: the root move the search
+  // prefers is checked by the game's deep solver (gomoku: can the opponent
+  // force a win after it?) and marked lost when refuted.
+  bool refute_root = true;
   int threads = 1;
   std::size_t max_memory = std::size_t{1} << 30;
   std::uint64_t seed = 1;

@@ -98,7 +98,7 @@ TEST(GomokuTactics, VcfSearchAgreesWithBruteForce) {
 // without them (pure MCTS).
 template <class E = RolloutEvaluator>
 SearchSummary search_summary(const State& s, int playouts, std::uint64_t seed,
-                             bool game_tactics = true) {
+                             bool game_tactics = true, bool refute_root = true) {
   SearchConfig c;
   if constexpr (E::kGivesPriors) {  // as the threats engine searches
     c.rule = SelectionRule::kPuct;
@@ -108,6 +108,7 @@ SearchSummary search_summary(const State& s, int playouts, std::uint64_t seed,
   c.seed = seed;
   c.max_memory = std::size_t{256} << 20;
   c.game_tactics = game_tactics;
+  c.refute_root = refute_root;
   Mcts<State, E> mcts(c, E{});
   mcts.set_root(s);
   return mcts.search(playouts);
@@ -209,6 +210,56 @@ TEST(GomokuTactics, ThreatsEnginePlaysTheDoubleThreeAndMeetsAThree) {
   for (const ChildInfo& c : met.children) expanded.insert(three.action_to_string(c.action));
   EXPECT_EQ(expanded, (std::set<std::string>{"d1", "e1", "g8", "j8", "l8"}));
   EXPECT_TRUE(expanded.count(three.action_to_string(met.best_action())));
+}
+
+// Whether the opponent of the mover has a forced win after `m`, as the
+// game's solver sees it (itself checked against brute force on small boards).
+bool refuted(const State& s, Action m) {
+  State t = s;
+  t.apply(m);
+  return !t.is_terminal() && t.forced_win().has_value();
+}
+
+// Positions from games lost to a stronger engine, at the move that let it
+// force a win: only one or two of the moves the search considers leave the
+// opponent no win by fours or threats. Unchecked, both engines play a
+// refuted move; with the root check, a move the solver cannot refute, and
+// every root child marked lost is refuted.
+TEST(GomokuTactics, TheRootMoveIsCheckedForTheOpponentsForcedWin) {
+  const State positions[] = {
+      play({"h8", "g8", "h6", "j8", "h7", "h5", "g7"}),
+      play({"h8", "g7", "f10", "e6", "g10", "h7", "g9", "i7", "f7"}),
+      play({"h8", "g7", "i10", "f8", "i11", "h6", "e9", "i7", "i9", "i5", "j4", "i8"}),
+  };
+  int unchecked_refuted = 0;
+  for (const State& s : positions) {
+    ActionList moves;
+    s.search_actions(moves);
+    int safe = 0;
+    for (Action m : moves) safe += !refuted(s, m);
+    ASSERT_GE(safe, 1) << s.to_string();
+    ASSERT_LE(safe, 2) << s.to_string();
+    for (const bool threats : {false, true}) {
+      const auto summary = [&](bool refute) {
+        return threats ? search_summary<HeuristicPriorRolloutEvaluator>(s, 2000, 3, true, refute)
+                       : search_summary(s, 2000, 3, true, refute);
+      };
+      const SearchSummary checked = summary(true);
+      EXPECT_FALSE(refuted(s, checked.best_action()))
+          << (threats ? "threats" : "uct") << " plays a refuted "
+          << s.action_to_string(checked.best_action()) << "\n"
+          << s.to_string();
+      int lost = 0;
+      for (const ChildInfo& c : checked.children)
+        if (c.proven < 0) {
+          ++lost;
+          EXPECT_TRUE(refuted(s, c.action)) << s.action_to_string(c.action);
+        }
+      EXPECT_GE(lost, 1);
+      unchecked_refuted += refuted(s, summary(false).best_action());
+    }
+  }
+  EXPECT_GE(unchecked_refuted, 4);  // of 6: the check has teeth
 }
 
 // Pure MCTS, the yardstick, knows none of this: facing a four it expands

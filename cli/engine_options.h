@@ -43,6 +43,9 @@ inline constexpr EngineEntry kEngines[] = {
      "stratego", false},
     {"pimc", "Stratego: UCT on dealt states of the hidden ranks (PIMC)", "stratego", false},
     {"ismcts", "Stratego: single-observer information-set MCTS", "stratego", false},
+    {"isnet", "Stratego: IS-PUCT, the information-set tree on a policy-value net (--model)",
+     "stratego", true},
+    {"net", "Stratego: a policy-value net's policy alone (--model)", "stratego", true},
 };
 
 // The index in kEngines of the engine called `name`, or -1.

@@ -83,7 +83,8 @@ template <>
 struct GameEntry<stratego::State> {
   static constexpr const char* kName = "stratego";
   static stratego::State start(const GameChoice&) { return {}; }
-  static std::string rules(const GameChoice&) { return ""; }
+  // A run's games are on guarded setups, dealt from each game's seed.
+  static std::string rules(const GameChoice&) { return "setups=guarded"; }
 };
 
 // A set of games a command plays; with_game instantiates its work for

@@ -13,6 +13,7 @@ std::unique_ptr<Player<S>> make_game_player(const EngineSettings& e, const S& ex
     s.kind = e.engine;
     s.playouts = e.playouts > 0 ? e.playouts : 1000;
     s.seed = static_cast<std::uint64_t>(e.seed);
+    s.model = e.model;
     if (e.c_uct_given) {
       // 0 would read as "the bot's own", which is not what was asked for.
       if (!(e.c_uct > 0) && (e.engine == "pimc" || e.engine == "ismcts"))

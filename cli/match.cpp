@@ -42,6 +42,7 @@ struct MatchConfig {
   int playouts = 2000;             // stratego: the bots' budget
   std::int64_t seed = 1;           // stratego: setups and bots
   std::string setups = "uniform";  // stratego: uniform or guarded
+  std::string store;               // stratego: the sample store the games are added to
   int games = 10;
   int first_game = 1;  // number of the first game: a resumed series goes on with new seeds
   int size = 0;        // 0: 9 for Go, 15 for gomoku
@@ -508,9 +509,11 @@ int run_match(MatchConfig cfg) {
     if (cfg.a.empty() || cfg.b.empty())
       throw ConfigError("both --black and --white bots are needed (random, greedy, pimc, ismcts)");
     run_stratego_match({cfg.a, cfg.b, cfg.games, cfg.playouts, static_cast<std::uint64_t>(cfg.seed),
-                        cfg.setups == "guarded"});
+                        cfg.setups == "guarded", cfg.store});
     return 0;
   }
+  if (!cfg.store.empty())
+    throw ConfigError("store: only Stratego's matches add their games to a sample store");
   if (cfg.size == 0) cfg.size = cfg.game == "gomoku" ? 15 : 9;
   if (cfg.game == "go" && cfg.size > go::kMaxSize)
     throw ConfigError("size: Go boards are at most " + std::to_string(go::kMaxSize));
@@ -624,6 +627,10 @@ Command add_match_command(CLI::App& parent) {
                "Stratego: setups dealt uniformly, or guarded (the Flag on the back row behind a "
                "piece)",
                {"uniform", "guarded"});
+  options->add("store", &cfg->store,
+               "Stratego: add every game to this sample store (a SQLite file or postgresql:// "
+               "URI; source stratego, a sample a searching bot's move) for `arbor train --game "
+               "stratego`; guarded setups only");
   options->add("size", &cfg->size, "Board size (0: 9 for Go, 15 for gomoku)", 0, gomoku::kMaxSize);
   options->add("rule", &cfg->rule, "Gomoku: five or more wins, or exactly five",
                {"freestyle", "exact"});

@@ -1,10 +1,14 @@
 #include "cli/stratego_match.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "cli/match_stats.h"
 #include "cli/stratego_players.h"
+#include "cli/zero_run.h"
+#include "selfplay/store.h"
 
 namespace arbor::cli {
 namespace {
@@ -44,6 +48,9 @@ class Seat {
   Action choose(const stratego::State& state) {
     return oracle_ ? oracle_->choose(state) : bot_->choose(state.observation(state.to_move()));
   }
+  std::vector<std::pair<Action, int>> last_visits() const {
+    return bot_ ? bot_->last_visits() : std::vector<std::pair<Action, int>>{};
+  }
 
  private:
   std::unique_ptr<StrategoBot> bot_;
@@ -51,10 +58,12 @@ class Seat {
 };
 
 // KIND (a bot, or the oracle), KIND:PLAYOUTS, or KIND:key=value,key=value
-// with the keys playouts, deals (PIMC's determinizations), depth (playout
+// with the keys playouts, ms (a search's milliseconds a move in place of
+// playouts), deals (PIMC's determinizations), depth (playout
 // plies before the material value), rollout (captures or random), c (UCB1's
-// exploration), opponent (sighted or blind: whether SO-ISMCTS's opponent
-// chooses knowing the piece it moves) and stillness.
+// exploration; isnet: c_puct), opponent (sighted or blind: whether
+// SO-ISMCTS's opponent chooses knowing the piece it moves), stillness and
+// model (isnet and net: the weight file).
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
                            stratego::State::Setups setups) {
   StrategoBotSettings s;
@@ -94,12 +103,18 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
           s.stillness = real_number(value);
           if (!(s.stillness >= 0))
             throw ConfigError("bot '" + spec + "': stillness must be a number >= 0");
+        } else if (key == "ms") {
+          s.seconds = positive_number(spec, key, value) / 1000.0;
+        } else if (key == "model") {
+          if (value.empty()) throw ConfigError("bot '" + spec + "': model is a weight file");
+          s.model = value;
         } else if (key == "c") {
           s.c_uct = real_number(value);
           if (!(s.c_uct > 0)) throw ConfigError("bot '" + spec + "': c must be a positive number");
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
-                            "' (playouts, deals, depth, rollout, c, opponent, stillness)");
+                            "' (playouts, ms, deals, depth, rollout, c, opponent, stillness, "
+                            "model)");
         }
         start = comma + 1;
       }
@@ -109,6 +124,17 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
   return s;
 }
 
+// A searching bot's root visits as a stored policy: the share of each
+// visited move.
+std::vector<std::pair<int, float>> policy_of(const std::vector<std::pair<Action, int>>& visits) {
+  double total = 0;
+  for (const auto& [a, n] : visits) total += n;
+  std::vector<std::pair<int, float>> out;
+  for (const auto& [a, n] : visits)
+    if (n > 0) out.push_back({a, static_cast<float>(n / total)});
+  return out;
+}
+
 }  // namespace
 
 double run_stratego_match(const StrategoMatchConfig& cfg) {
@@ -116,18 +142,47 @@ double run_stratego_match(const StrategoMatchConfig& cfg) {
   int wins = 0, losses = 0, draws = 0;
   const auto setups =
       cfg.guarded_setups ? stratego::State::Setups::kGuarded : stratego::State::Setups::kUniform;
+  std::unique_ptr<selfplay::Store> store;
+  if (!cfg.store.empty()) {
+    if (!cfg.guarded_setups)
+      throw ConfigError(
+          "store: Stratego's stored games are played on guarded setups (--setups "
+          "guarded), which the trainer deals again from each game's seed");
+    store = open_run(cfg.store, GameChoice{"stratego"});
+  }
   for (int g = 0; g < cfg.games; ++g) {
     // Games 2k and 2k + 1 share the armies; the bots trade sides.
-    Rng setup(cfg.seed * 1'000'003 + static_cast<std::uint64_t>(g / 2));
+    const std::uint64_t setup_seed = cfg.seed * 1'000'003 + static_cast<std::uint64_t>(g / 2);
+    Rng setup(setup_seed);
     stratego::State state = stratego::State::random(setup, setups);
+    if (store) ARBOR_CHECK(state == stratego_game_start(setup_seed));
     const bool a_red = g % 2 == 0;
     Seat a(bot_of(cfg.a, cfg.playouts, cfg.seed * 7 + static_cast<std::uint64_t>(g), setups));
     Seat b(bot_of(cfg.b, cfg.playouts, cfg.seed * 11 + static_cast<std::uint64_t>(g), setups));
     Seat* seat[2] = {a_red ? &a : &b, a_red ? &b : &a};
+    selfplay::GameRecord record;
+    const auto start = std::chrono::steady_clock::now();
     while (!state.is_terminal()) {
-      const Action m = seat[state.to_move()]->choose(state);
+      Seat& mover = *seat[state.to_move()];
+      const Action m = mover.choose(state);
       ARBOR_CHECK(state.is_legal(m));
+      if (store) {
+        if (auto policy = policy_of(mover.last_visits()); !policy.empty())
+          record.samples.push_back({state.ply(), std::move(policy), 0.0f, state.to_move(), 0.0f});
+        record.moves.push_back(m);
+      }
       state.apply(m);
+    }
+    if (store) {
+      for (selfplay::SampleRecord& sample : record.samples)
+        sample.z = state.winner() < 0 ? 0.0f : state.winner() == sample.to_move ? 1.0f : -1.0f;
+      record.seed = setup_seed;
+      record.worker = "match";
+      record.result = state.winner() < 0 ? 0.0f : state.winner() == 0 ? 1.0f : -1.0f;
+      record.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      record.source = selfplay::kStrategoSource;
+      store->add_game(record);
     }
     const int a_seat = a_red ? 0 : 1;
     const char* outcome = "draws";

@@ -17,6 +17,12 @@ struct StrategoMatchConfig {
   int playouts = 2000;
   std::uint64_t seed = 1;
   bool guarded_setups = false;  // the Flag on the back row behind a piece
+  // A sample store (SQLite file or postgresql:// URI): every game is added
+  // with source "stratego", a sample for each move a searching bot chose
+  // (its root visits; the game's outcome for the mover), for `arbor train
+  // --game stratego`. Needs guarded setups, which the trainer deals again
+  // from each game's seed.
+  std::string store;
 };
 
 // Prints one line per game and a summary; returns a's score in [0, 1].

@@ -3,7 +3,10 @@
 //   random  - a uniform legal move;
 //   greedy  - takes known weaker pieces, keeps clear of known stronger ones;
 //   pimc    - determinized UCT over dealt states;
-//   ismcts  - single-observer information-set MCTS.
+//   ismcts  - single-observer information-set MCTS;
+//   isnet   - IS-PUCT: the same tree with a policy-value net's priors and
+//             values (model=FILE) in place of random expansion and rollouts;
+//   net     - that net's policy alone: its most probable legal move.
 // Apart from them, the oracle (UCT seeing the true state) measures how much
 // the hidden ranks are worth.
 #pragma once
@@ -13,7 +16,9 @@
 
 #include "cli/options.h"
 #include "cli/players.h"
+#include "cli/search_engines.h"
 #include "core/random_argmax.h"
+#include "engine/is_puct.h"
 #include "engine/ismcts.h"
 #include "games/stratego/belief.h"
 #include "games/stratego/state.h"
@@ -23,14 +28,18 @@ namespace arbor::cli {
 // The searchers' exploration when none is given: SO-ISMCTS's is its best
 // against PIMC in 400-game matches (0.3-0.8 all beat sqrt 2 by 5-10 points).
 inline constexpr double kPimcExploration = 1.41421356, kIsmctsExploration = 0.4;
+// IS-PUCT's c_puct when none is given: the tree search's default.
+inline constexpr double kIsPuctExploration = 1.5;
 
 struct StrategoBotSettings {
   std::string kind = "ismcts";
   int playouts = 1000;            // iterations of a search
+  double seconds = 0;             // above 0: a search's time a move instead
   int determinizations = 8;       // PIMC
   int rollout_depth = 20;         // plies before the material value
   bool informed_rollouts = true;  // the game's capture-first playout moves, or uniform ones
-  double c_uct = 0;               // UCB1 exploration on values in [0, 1]; 0: the bot's own
+  double c_uct = 0;     // UCB1 exploration on values in [0, 1] (isnet: c_puct); 0: the bot's own
+  std::string model{};  // isnet and net: the weight file
   bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
   // PIMC and SO-ISMCTS: deal the Bomb and Flag by how long each piece has
   // stood still (games/stratego/belief.h), with this strength; 0: by the
@@ -60,6 +69,9 @@ class StrategoBot {
  public:
   virtual ~StrategoBot() = default;
   virtual Action choose(const stratego::Observation& obs) = 0;
+  // The root visits of the last choice's search (a net's policy target);
+  // empty for a bot that does not search one tree.
+  virtual std::vector<std::pair<Action, int>> last_visits() const { return {}; }
 };
 
 class RandomStrategoBot final : public StrategoBot {
@@ -139,7 +151,7 @@ class PimcStrategoBot final : public StrategoBot {
       return belief_.deal(obs, r, s_.setups);
     };
     return pimc_search<stratego::State>(deal, s_.determinizations, s_.playouts, uct_config(s_),
-                                        rollouts(s_), rng_);
+                                        rollouts(s_), rng_, s_.seconds);
   }
 
  private:
@@ -162,11 +174,56 @@ class IsmctsStrategoBot final : public StrategoBot {
     };
     return search_.search(deal, s_.playouts, rng_);
   }
+  std::vector<std::pair<Action, int>> last_visits() const override { return search_.root_visits(); }
 
  private:
   StrategoBotSettings s_;
   Rng rng_;
   SoIsmcts<stratego::State, CutoffRolloutEvaluator<stratego::State>> search_;
+  stratego::StillnessBelief belief_;
+};
+
+// The learned bots: a policy-value net on the mover's observation planes
+// (stratego::State::encode), searched by IS-PUCT over the same deals as
+// SO-ISMCTS, or its policy alone.
+class NetStrategoBot final : public StrategoBot {
+ public:
+  NetStrategoBot(const StrategoBotSettings& s, bool search)
+      : s_(s),
+        rng_(s.seed),
+        net_(std::make_unique<LoadedNetForSearch<stratego::State>>(s.model, stratego::State{},
+                                                                   "bot " + s.kind + ": model")),
+        search_(net_->evaluator(), s.c_uct > 0 ? s.c_uct : kIsPuctExploration),
+        searches_(search),
+        belief_(s.stillness) {}
+  Action choose(const stratego::Observation& obs) override {
+    belief_.observe(obs);
+    const Deal<stratego::State> deal = [&obs, this](Rng& r) {
+      return belief_.deal(obs, r, s_.setups);
+    };
+    if (searches_) return search_.search(deal, s_.playouts, rng_, s_.seconds);
+    // The planes are the mover's observation: any deal gives the same.
+    const stratego::State s = deal(rng_);
+    ActionList moves;
+    s.legal_actions(moves);
+    std::vector<float> priors(moves.size());
+    auto evaluator = net_->evaluator();
+    evaluator.evaluate(s, moves, priors, rng_);
+    return moves[static_cast<std::size_t>(std::max_element(priors.begin(), priors.end()) -
+                                          priors.begin())];
+  }
+  std::vector<std::pair<Action, int>> last_visits() const override {
+    if (!searches_) return {};
+    return search_.root_visits();
+  }
+
+ private:
+  using Eval = LoadedNetForSearch<stratego::State>::Eval;
+  StrategoBotSettings s_;
+  Rng rng_;
+  std::unique_ptr<LoadedNetForSearch<stratego::State>> net_;  // outlives the search's evaluator
+  IsPuct<stratego::State, Eval> search_;
+  bool searches_;
   stratego::StillnessBelief belief_;
 };
 
@@ -181,7 +238,8 @@ class OracleStrategoBot {
   Action choose(const stratego::State& truth) {
     // One deal, and it is the truth: plain UCT with PIMC's settings.
     const Deal<stratego::State> deal = [&truth](Rng&) { return truth; };
-    return pimc_search<stratego::State>(deal, 1, s_.playouts, uct_config(s_), rollouts(s_), rng_);
+    return pimc_search<stratego::State>(deal, 1, s_.playouts, uct_config(s_), rollouts(s_), rng_,
+                                        s_.seconds);
   }
 
  private:
@@ -195,9 +253,14 @@ inline std::unique_ptr<StrategoBot> make_stratego_bot(const StrategoBotSettings&
   if (s.kind == "greedy") return std::make_unique<GreedyStrategoBot>(s.seed);
   if (s.kind == "pimc") return std::make_unique<PimcStrategoBot>(s);
   if (s.kind == "ismcts" || s.kind == "uct") return std::make_unique<IsmctsStrategoBot>(s);
+  if (s.kind == "isnet" || s.kind == "net") {
+    if (s.model.empty())
+      throw ConfigError("bot " + s.kind + ": a net needs its weight file (model=FILE)");
+    return std::make_unique<NetStrategoBot>(s, s.kind == "isnet");
+  }
   if (s.kind == "oracle")
     throw ConfigError("the oracle sees the hidden ranks: only `arbor match` seats it");
-  throw ConfigError("no Stratego bot '" + s.kind + "' (random, greedy, pimc, ismcts)");
+  throw ConfigError("no Stratego bot '" + s.kind + "' (random, greedy, pimc, ismcts, isnet, net)");
 }
 
 // A bot as a Player, for `arbor play` and `arbor duel`: it is given the

@@ -77,11 +77,14 @@ struct ZeroConfig {
   int report_games = 10;
 };
 
-void add_common(Options& o, ZeroConfig& c) {
+void add_common(Options& o, ZeroConfig& c, bool train_only) {
   o.add("db", &c.db,
         "The run's store: a SQLite file (created if missing) or postgresql://user@host/db (a "
         "database that exists; the PG* variables and ~/.pgpass fill in the rest)");
-  add_game_options(o, c.game, ZeroGames{});
+  if (train_only)
+    add_game_options(o, c.game, TrainGames{});
+  else
+    add_game_options(o, c.game, ZeroGames{});
   o.add("seed", &c.seed, "Seed (workers use seed, seed + 1, ...)", 0,
         std::numeric_limits<std::int64_t>::max());
 }
@@ -417,8 +420,15 @@ int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   tc.ownership_weight = static_cast<float>(c.ownership_weight);
   tc.score_weight = static_cast<float>(c.score_weight);
   Rng rng(static_cast<std::uint64_t>(c.seed) * 7919 + static_cast<std::uint64_t>(opt.steps()));
-  const selfplay::TrainReport r =
-      selfplay::train(start, store, *latest.net.net, opt, tc, rng, latest.row.id);
+  const selfplay::TrainReport r = [&] {
+    if constexpr (std::is_same_v<S, stratego::State>) {
+      // Each stored game began from the armies its seed dealt.
+      const selfplay::DealtStart<S> dealt(stratego_game_start);
+      return selfplay::train(dealt, store, *latest.net.net, opt, tc, rng, latest.row.id);
+    } else {
+      return selfplay::train(start, store, *latest.net.net, opt, tc, rng, latest.row.id);
+    }
+  }();
   const bool aux = latest.net.net->config().aux_heads != 0;
   std::ostringstream metrics;
   metrics << "policy=" << r.last.policy << " value=" << r.last.value << " l2=" << r.last.l2;
@@ -563,7 +573,7 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
   CLI::App* app = add_subcommand(parent, name, help);
   auto cfg = std::make_shared<ZeroConfig>();
   auto opts = std::make_shared<Options>(*app);
-  add_common(*opts, *cfg);
+  add_common(*opts, *cfg, phases == 2);
   if (phases & 1) add_selfplay(*opts, *cfg);
   if (phases == 1) {
     opts->add("follow", &cfg->follow,
@@ -573,6 +583,9 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
               "The worker's name, stored with its games (each machine of a fleet its own)");
   }
   if (phases & 2) add_train(*opts, *cfg);
+  if (phases == 2)  // a store of another pipeline's games has no generation 0 yet
+    opts->add("preset", &cfg->preset, "Net preset of generation 0, when the store has none",
+              {"tiny", "small", "medium"});
   if (phases & 4) add_gate(*opts, *cfg, (phases & 1) == 0);
   if (phases == 7) {
     opts->add("iterations", &cfg->iterations, "Cycles of selfplay, train, gate", 1, 1'000'000);
@@ -589,6 +602,11 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
                 return with_game<ZeroGames>(cfg->game,
                                             [&](const auto& start) { return follow(*cfg, start); });
               auto store = open_run(*cfg);
+              // Training alone also learns from another pipeline's games:
+              // Stratego's, whose search is not the Zero loop's.
+              if (phases == 2)
+                return with_game<TrainGames>(
+                    cfg->game, [&](const auto& start) { return train_phase(*store, *cfg, start); });
               return with_game<ZeroGames>(cfg->game, [&](const auto& start) {
                 if (phases == 1) return selfplay_phase(*store, *cfg, start);
                 if (phases == 2) return train_phase(*store, *cfg, start);

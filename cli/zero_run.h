@@ -31,6 +31,16 @@ namespace arbor::cli {
 
 // The games of the Zero cycle (a net over planes, self-play, a run's store).
 using ZeroGames = Games<tictactoe::State, go::State, gomoku::State>;
+// `arbor train` also trains Stratego's nets, on games its searchers played
+// (`arbor match --game stratego --db`).
+using TrainGames = Games<tictactoe::State, go::State, gomoku::State, stratego::State>;
+
+// Stratego's stored games are played on guarded setups, the armies dealt
+// from the game's seed (`arbor match` deals them so).
+inline stratego::State stratego_game_start(std::uint64_t game_seed) {
+  Rng rng(game_seed);
+  return stratego::State::random(rng, stratego::State::Setups::kGuarded);
+}
 
 // What a net's planes mean: the game, the planes (the feature set, for a
 // game of several), the board and the actions ("go 17x9x9 82").

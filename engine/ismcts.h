@@ -11,9 +11,11 @@
 // then the game's own heuristic.
 #pragma once
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "engine/mcts.h"
@@ -82,11 +84,35 @@ concept HasPrivateDetail = requires(const S& s, Action a) {
 template <Game S>
 using Deal = std::function<S(Rng&)>;
 
+// A search's budget: iterations, or with `seconds` above 0 as many as fit
+// in that time (at least one).
+class SearchBudget {
+ public:
+  SearchBudget(int iterations, double seconds)
+      : iterations_(std::max(1, iterations)),
+        seconds_(seconds),
+        start_(std::chrono::steady_clock::now()) {}
+  // Whether iteration `it` (from 0) may run; the clock is read every 16.
+  bool allows(int it) const {
+    if (it == 0) return true;
+    if (seconds_ <= 0) return it < iterations_;
+    return it % 16 != 0 ||
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() <
+               seconds_;
+  }
+
+ private:
+  int iterations_;
+  double seconds_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 // PIMC: `determinizations` deals, each searched by UCT with an equal share
-// of `playouts`; the move with the most visits over all of them.
+// of `playouts` (or, with `seconds` above 0, of that time); the move with
+// the most visits over all of them.
 template <Game S, class E>
 Action pimc_search(const Deal<S>& deal, int determinizations, int playouts, SearchConfig config,
-                   const E& evaluator, Rng& rng) {
+                   const E& evaluator, Rng& rng, double seconds = 0) {
   std::vector<double> visits;
   const int share = std::max(1, playouts / std::max(1, determinizations));
   for (int k = 0; k < determinizations; ++k) {
@@ -94,7 +120,11 @@ Action pimc_search(const Deal<S>& deal, int determinizations, int playouts, Sear
     config.seed = rng.next();
     Mcts<S, E> mcts(config, evaluator);
     mcts.set_root(s);
-    const SearchSummary summary = mcts.search(share);
+    SearchLimits limits;
+    limits.playouts = seconds > 0 ? 0 : share;
+    limits.seconds = seconds > 0 ? seconds / std::max(1, determinizations) : 0;
+    limits.stop_when_proven = false;
+    const SearchSummary summary = mcts.search(limits);
     if (visits.empty()) visits.assign(static_cast<std::size_t>(s.num_actions()), 0.0);
     for (const ChildInfo& c : summary.children)
       visits[static_cast<std::size_t>(c.action)] += c.visits + (c.proven > 0 ? share : 0);
@@ -113,12 +143,14 @@ class SoIsmcts {
   SoIsmcts(Leaf leaf, double exploration = 1.41421356, bool sighted_opponent = false)
       : leaf_(std::move(leaf)), c_(exploration), sighted_(sighted_opponent) {}
 
-  // The most visited root move after `iterations` deals.
-  Action search(const Deal<S>& deal, int iterations, Rng& rng) {
+  // The most visited root move after `iterations` deals (with `seconds`
+  // above 0: as many as fit in that time).
+  Action search(const Deal<S>& deal, int iterations, Rng& rng, double seconds = 0) {
     nodes_.assign(1, Node{});
     ActionList legal;
     std::vector<Step> path;
-    for (int it = 0; it < iterations; ++it) {
+    const SearchBudget budget(iterations, seconds);
+    for (int it = 0; budget.allows(it); ++it) {
       S s = deal(rng);
       const int searcher = s.to_move();
       int index = 0;
@@ -181,6 +213,18 @@ class SoIsmcts {
   }
 
   std::size_t nodes() const { return nodes_.size(); }
+
+  // The root's actions with their visits after the last search, in the
+  // order first tried: the policy a net learns from this search.
+  std::vector<std::pair<Action, int>> root_visits() const {
+    std::vector<std::pair<Action, int>> out;
+    if (nodes_.empty()) return out;
+    for (int child : nodes_[0].children) {
+      const Node& c = nodes_[static_cast<std::size_t>(child)];
+      out.push_back({c.action, c.visits});
+    }
+    return out;
+  }
 
  private:
   // An action's statistics for one private detail of its mover.

@@ -29,6 +29,9 @@ inline const std::string kSelfplaySource = "selfplay";
 inline const std::string kExpertSource = "expert";
 inline const std::string kSgfSource = "sgf";
 inline const std::string kValueSource = "value";  // one position a game, for the value net
+// Stratego-lite games of the information-set searchers (`arbor match --game
+// stratego --store`): the searcher's root visits and the outcome.
+inline const std::string kStrategoSource = "stratego";
 
 // Supervised data is split by game, never by position (the positions of one
 // game are correlated): every tenth game by id is held out.
@@ -78,6 +81,9 @@ struct StoredSample {
   std::vector<int> later_moves;
   std::vector<std::pair<int, float>> policy;
   float z = 0;
+  // The game's seed: where a game's start is dealt rather than fixed (a
+  // Stratego game's armies), the start it was played from.
+  std::uint64_t game_seed = 0;
 };
 
 struct ModelRow {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <concepts>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -42,6 +43,28 @@ S replay(const S& start, const std::vector<int>& moves) {
   return s;
 }
 
+// Where stored games began when not all at one position: a game whose
+// start is dealt (Stratego's armies) is rebuilt from each game's seed.
+// The trainer's functions take either this or one start for every game.
+template <Game S>
+class DealtStart {
+ public:
+  explicit DealtStart(std::function<S(std::uint64_t game_seed)> deal) : deal_(std::move(deal)) {}
+  S of(const StoredSample& sample) const { return deal_(sample.game_seed); }
+
+ private:
+  std::function<S(std::uint64_t)> deal_;
+};
+
+template <Game S>
+const S& start_of(const S& start, const StoredSample&) {
+  return start;
+}
+template <Game S>
+S start_of(const DealtStart<S>& start, const StoredSample& sample) {
+  return start.of(sample);
+}
+
 // A game that can score its final position for a net's aux heads (Go).
 template <class S>
 concept HasFinalOwnership = requires(const S& s, std::span<float> owner, float& margin) {
@@ -71,13 +94,14 @@ void fill_aux_targets(const S& position, const StoredSample& sample, int sym, st
   }
 }
 
-template <Game S>
-void fill_batch(const S& start, const std::vector<StoredSample>& samples, bool augment, Rng& rng,
-                nn::TrainingBatch& batch, const nn::NetConfig& net) {
+// `start`: the position every stored game began from, or a DealtStart.
+template <class Start>
+void fill_batch(const Start& start, const std::vector<StoredSample>& samples, bool augment,
+                Rng& rng, nn::TrainingBatch& batch, const nn::NetConfig& net) {
   batch.resize(net, static_cast<int>(samples.size()), true);
   std::vector<float> planes(static_cast<std::size_t>(net.input_size())), moved(planes.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const S s = replay(start, samples[i].moves);
+    const auto s = replay(start_of(start, samples[i]), samples[i].moves);
     const PlaneShape shape = plane_shape_for(s, net.input_planes);  // the net's feature set
     encode_for(s, net.input_planes, planes);
     int sym = 0;
@@ -113,8 +137,8 @@ struct TrainReport {
 
 // `config.steps` steps on batches from draw(n, rng) (n samples); throws
 // StoreError if it gives none.
-template <Game S, class Draw>
-TrainReport train_on(const S& start, Draw&& draw, nn::PolicyValueNet<float>& net,
+template <class Start, class Draw>
+TrainReport train_on(const Start& start, Draw&& draw, nn::PolicyValueNet<float>& net,
                      nn::Optimizer& optimizer, const TrainConfig& config, Rng& rng,
                      std::int64_t model) {
   TrainReport report;
@@ -145,8 +169,8 @@ TrainReport train_on(const S& start, Draw&& draw, nn::PolicyValueNet<float>& net
 }
 
 // The Zero trainer's data: uniform over the store's newest window.
-template <Game S>
-TrainReport train(const S& start, Store& store, nn::PolicyValueNet<float>& net,
+template <class Start>
+TrainReport train(const Start& start, Store& store, nn::PolicyValueNet<float>& net,
                   nn::Optimizer& optimizer, const TrainConfig& config, Rng& rng,
                   std::int64_t model) {
   return train_on(
@@ -166,8 +190,8 @@ struct PolicyAccuracy {
   std::int64_t positions = 0;
 };
 
-template <Game S>
-PolicyAccuracy policy_accuracy(const S& start, const std::vector<StoredSample>& samples,
+template <class Start>
+PolicyAccuracy policy_accuracy(const Start& start, const std::vector<StoredSample>& samples,
                                nn::PolicyValueNet<float>& net, int batch_size = 256) {
   PolicyAccuracy out;
   nn::TrainingBatch batch;

@@ -56,6 +56,12 @@ add_test(NAME Tools.SoakOfTenKillsLeavesAWholeStore
                  --arbor $<TARGET_FILE:arbor>)
 set_tests_properties(Tools.SoakOfTenKillsLeavesAWholeStore PROPERTIES
   PASS_REGULAR_EXPRESSION "soak: every check passed")
+# Stratego's learning pipeline at a tiny size: stored games, a trained net,
+# the ladder's learned rung.
+add_test(NAME Tools.StrategoLearnedRungOnATinyBudget
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/stratego_learned_tiny.sh)
+set_tests_properties(Tools.StrategoLearnedRungOnATinyBudget PROPERTIES
+  ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>" PASS_REGULAR_EXPRESSION "stratego learned tiny: passed")
 # A tiny ladder: the script runs every rung and reads every score line.
 add_test(NAME Tools.StrategoLadderReadsEveryRung
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stratego_ladder 4 30 uniform)

@@ -475,39 +475,80 @@ State State::deal(const Observation& obs, Rng& rng, Setups prior,
   return s;
 }
 
+namespace {
+
+// A rank's plane within a group of seven: Marshal, General, Miner, Scout,
+// Spy, Bomb, Flag.
+int rank_plane(Rank r) {
+  switch (r) {
+    case kMarshal:
+      return 0;
+    case kGeneral:
+      return 1;
+    case kMiner:
+      return 2;
+    case kScout:
+      return 3;
+    case kSpy:
+      return 4;
+    case kBomb:
+      return 5;
+    default:
+      return 6;
+  }
+}
+
+}  // namespace
+
+// Everything comes from the mover's observation, never from the true
+// state, so a net sees exactly what the player sees.
 void State::encode(std::span<float> planes) const {
-  ARBOR_CHECK_EQ(planes.size(), static_cast<std::size_t>(16 * kCells));
+  ARBOR_CHECK_EQ(planes.size(), static_cast<std::size_t>(kPlanes * kCells));
   std::fill(planes.begin(), planes.end(), 0.0f);
-  const Observation o = observation(to_move_);
-  const auto plane_of = [](Rank r) {
-    switch (r) {
-      case kMarshal:
-        return 0;
-      case kGeneral:
-        return 1;
-      case kMiner:
-        return 2;
-      case kScout:
-        return 3;
-      case kSpy:
-        return 4;
-      case kBomb:
-        return 5;
-      default:
-        return 6;
-    }
+  const int me = to_move_, them = 1 - to_move_;
+  const Observation o = observation(me);
+  const auto set = [&](int plane, int cell, float v = 1.0f) {
+    planes[static_cast<std::size_t>(plane * kCells + cell)] = v;
   };
+  const auto fill = [&](int plane, float v) {
+    for (int c = 0; c < kCells; ++c) set(plane, c, v);
+  };
+  // The enemy's ranks not yet seen: the army less those lost and those
+  // revealed on the board.
+  std::array<int, 7> army{};
+  for (Rank r : kArmy) ++army[static_cast<std::size_t>(rank_plane(r))];
+  std::array<int, 7> hidden = army;
+  for (int r = 0; r < 13; ++r)
+    if (const int lost = o.captured[static_cast<std::size_t>(them)][static_cast<std::size_t>(r)];
+        lost > 0)
+      hidden[static_cast<std::size_t>(rank_plane(static_cast<Rank>(r)))] -= lost;
   for (int c = 0; c < kCells; ++c) {
     const Piece& p = o.cells[static_cast<std::size_t>(c)];
+    if (is_lake(c)) set(29, c);
     if (p.owner < 0) continue;
-    const auto at_plane = [&](int k) { planes[static_cast<std::size_t>(k * kCells + c)] = 1.0f; };
-    if (p.owner == to_move_) {
-      at_plane(plane_of(p.rank));
+    if (p.owner == me) {
+      set(rank_plane(p.rank), c);
+      if (p.revealed) set(16, c);
+      if (p.moved) set(17, c);
+    } else if (p.rank != kNoRank) {
+      set(7 + rank_plane(p.rank), c);
+      --hidden[static_cast<std::size_t>(rank_plane(p.rank))];
     } else {
-      at_plane(p.rank == kNoRank ? 14 : 7 + plane_of(p.rank));
-      if (p.moved) at_plane(15);
+      set(p.moved ? 14 : 15, c);
     }
   }
+  if (o.last_from[static_cast<std::size_t>(me)] >= 0) {
+    set(18, o.last_from[static_cast<std::size_t>(me)]);
+    set(19, o.last_to[static_cast<std::size_t>(me)]);
+  }
+  if (o.last_from[static_cast<std::size_t>(them)] >= 0) {
+    set(20, o.last_from[static_cast<std::size_t>(them)]);
+    set(21, o.last_to[static_cast<std::size_t>(them)]);
+  }
+  for (std::size_t k = 0; k < 7; ++k)
+    fill(22 + static_cast<int>(k), static_cast<float>(hidden[k]) / static_cast<float>(army[k]));
+  if (me == 0) fill(30, 1.0f);
+  fill(31, static_cast<float>(o.ply) / static_cast<float>(kMaxPlies));
 }
 
 double State::material(int player) const {

@@ -114,7 +114,16 @@ class State {
   std::uint64_t compute_hash() const;
 
   int num_actions() const { return kCells * kCells; }  // from * 36 + to
-  PlaneShape plane_shape() const { return {16, kSize, kSize}; }
+  // The mover's observation as planes, never the hidden ranks: own pieces
+  // by rank (0-6: Marshal, General, Miner, Scout, Spy, Bomb, Flag), the
+  // enemy's revealed pieces by rank (7-13), its unknown pieces that have
+  // moved (14) and never moved (15), own pieces the enemy has seen (16) or
+  // seen move (17), the last move of the mover (18 from, 19 to) and of the
+  // enemy (20, 21), the share of each enemy rank still unseen (22-28, in
+  // the order of 0-6, constant planes), the lakes (29), Red to move (30),
+  // the ply over the 200-ply limit (31).
+  static constexpr int kPlanes = 32;
+  PlaneShape plane_shape() const { return {kPlanes, kSize, kSize}; }
   void encode(std::span<float> planes) const;
 
   int num_symmetries() const { return 1; }

@@ -5,10 +5,18 @@
 // first step holds at a reduced size.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "cli/stratego_match.h"
 #include "cli/stratego_players.h"
+#include "cli/zero_run.h"
+#include "nn/optimizer.h"
+#include "nn/weight_file.h"
+#include "selfplay/store.h"
+#include "selfplay/trainer.h"
 #include "tests/support/process.h"
 
 namespace arbor::cli {
@@ -31,9 +39,29 @@ std::vector<State> positions(State::Setups setups) {
   return out;
 }
 
+// A freshly drawn (untrained) net on Stratego's observation planes, for
+// the learned bots: what they decide from must still be what they see.
+std::string untrained_net(const testing::TempDir& dir) {
+  nn::NetConfig c;
+  c.input_planes = State::kPlanes;
+  c.height = c.width = stratego::kSize;
+  c.num_actions = stratego::kCells * stratego::kCells;
+  c.blocks = 2;
+  c.channels = 16;
+  nn::PolicyValueNet<float> net(c);
+  Rng rng(7);
+  net.init(rng);
+  const std::string path = dir.file("stratego.arbnn");
+  nn::save_net(path, net, tag_of(State{}));
+  return path;
+}
+
 TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
+  const testing::TempDir dir;
+  const std::string model = untrained_net(dir);
   for (const auto setups : {State::Setups::kUniform, State::Setups::kGuarded}) {
-    for (const char* kind : {"random", "greedy", "pimc", "ismcts", "pimc+", "ismcts+"}) {
+    for (const char* kind :
+         {"random", "greedy", "pimc", "ismcts", "pimc+", "ismcts+", "isnet", "net"}) {
       for (const State& s : positions(setups)) {
         const int me = s.to_move();
         Rng rng(99);
@@ -47,6 +75,7 @@ TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
         cfg.playouts = 300;
         cfg.seed = 5;
         cfg.setups = setups;
+        cfg.model = model;
         auto a = make_stratego_bot(cfg), b = make_stratego_bot(cfg);
         EXPECT_EQ(a->choose(s.observation(me)), b->choose(other.observation(me))) << kind;
       }
@@ -67,10 +96,13 @@ TEST(StrategoBots, SearchesTakeAFlagEveryDealPutsInReach) {
   // Make Blue's Miner a moved piece: Blue shuttles it once while Red waits.
   s.apply(*s.parse_action("a1-b1"));
   s.apply(*s.parse_action("a6-b6"));
-  for (const char* kind : {"greedy", "pimc", "ismcts"}) {
+  const testing::TempDir dir;
+  const std::string model = untrained_net(dir);
+  for (const char* kind : {"greedy", "pimc", "ismcts", "isnet"}) {
     StrategoBotSettings cfg;
     cfg.kind = kind;
     cfg.playouts = 400;
+    cfg.model = model;
     auto bot = make_stratego_bot(cfg);
     EXPECT_EQ(s.action_to_string(bot->choose(s.observation(0))), "d2-d4") << kind;
   }
@@ -127,8 +159,140 @@ TEST(StrategoBots, TheOracleTakesTheFlagNoObservationCanTellFromTheBomb) {
   EXPECT_NE(m.out.find("a (oracle:40) against b (pimc:40)"), std::string::npos) << m.out;
 }
 
+// The learned rung of the ladder at a tiny budget, as tools/stratego_ladder
+// plays it; and the nets' files checked before any game.
+TEST(StrategoBots, TheLearnedSearcherPlaysTheLadderAndRefusesABadNet) {
+  const testing::TempDir dir;
+  const std::string model = untrained_net(dir);
+  const auto m = testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                                       "isnet:playouts=30,model=" + model, "--white", "pimc:30",
+                                       "--games", "2", "--setups", "guarded"});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("score "), std::string::npos) << m.out;
+  const auto alone =
+      testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                            "net:model=" + model, "--white", "random", "--games", "2"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  StrategoBotSettings cfg;
+  cfg.kind = "isnet";
+  EXPECT_THROW(make_stratego_bot(cfg), ConfigError);  // no model
+  // A net for another game's planes is refused by name.
+  nn::NetConfig c;
+  c.input_planes = 4;
+  c.height = c.width = 3;
+  c.num_actions = 9;
+  nn::PolicyValueNet<float> other(c);
+  const std::string wrong = dir.file("tictactoe.arbnn");
+  nn::save_net(wrong, other, tag_of(tictactoe::State{}));
+  const auto refused =
+      testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                            "isnet:model=" + wrong, "--white", "random", "--games", "2"});
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.err.find("model"), std::string::npos) << refused.err;
+}
+
+// The learning data of `arbor match --store`: each stored game replays from
+// the armies its seed deals to the result stored; each sample's policy is
+// the searcher's root visits over legal moves and its z the outcome for its
+// mover; and a small net fits a handful of games' targets (its policy's
+// first choice and its value) almost exactly.
+TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
+  const testing::TempDir dir;
+  const std::string db = dir.file("stratego.sqlite");
+  StrategoMatchConfig match{"ismcts:60", "ismcts:60", 4, 60, 3, true, db};
+  run_stratego_match(match);
+  auto store = selfplay::open_store(db);
+  EXPECT_EQ(store->run()->rules, "setups=guarded");
+  EXPECT_EQ(store->game_count(selfplay::kStrategoSource), 4);
+  const auto ids = store->sample_ids(selfplay::kStrategoSource, selfplay::Split::kAll);
+  ASSERT_GT(ids.size(), 40u);
+  const std::vector<selfplay::StoredSample> samples = store->samples_by_id(ids);
+  std::set<std::uint64_t> seeds;
+  for (const selfplay::StoredSample& sample : samples) {
+    seeds.insert(sample.game_seed);
+    const State position = selfplay::replay(stratego_game_start(sample.game_seed), sample.moves);
+    State end = selfplay::replay(position, sample.later_moves);
+    ASSERT_TRUE(end.is_terminal());
+    const float z = end.winner() < 0 ? 0.0f : end.winner() == position.to_move() ? 1.0f : -1.0f;
+    EXPECT_EQ(sample.z, z);
+    float mass = 0;
+    for (const auto& [a, p] : sample.policy) {
+      EXPECT_TRUE(position.is_legal(a));
+      mass += p;
+    }
+    EXPECT_NEAR(mass, 1.0f, 1e-5f);
+  }
+  EXPECT_EQ(seeds.size(), 2u);  // pairs of games share their armies
+  // Overfit: the net learns these targets, positions rebuilt from the seeds.
+  nn::NetConfig c;
+  c.input_planes = State::kPlanes;
+  c.height = c.width = stratego::kSize;
+  c.num_actions = stratego::kCells * stratego::kCells;
+  c.blocks = 1;
+  c.channels = 16;
+  nn::PolicyValueNet<float> net(c);
+  Rng rng(11);
+  net.init(rng);
+  nn::OptimizerConfig oc;
+  oc.kind = nn::OptimizerKind::kAdam;
+  oc.lr.base = 3e-3;
+  nn::Optimizer opt(oc, net);
+  selfplay::TrainConfig tc;
+  tc.steps = 200;
+  tc.batch = static_cast<int>(samples.size());
+  tc.l2 = 0;
+  const selfplay::DealtStart<State> dealt(stratego_game_start);
+  selfplay::train_on(
+      dealt, [&](int, Rng&) { return samples; }, net, opt, tc, rng, 0);
+  // In inference mode, as a search uses it: the policy's divergence from
+  // the visit shares (KL, nats) and the value's squared error.
+  nn::TrainingBatch batch;
+  selfplay::fill_batch(dealt, samples, false, rng, batch, c);
+  const auto n = static_cast<std::size_t>(batch.size);
+  nn::Buffer<float> logits(n * static_cast<std::size_t>(c.num_actions)), values(n);
+  net.forward(batch.inputs, batch.size, logits, values, false);
+  double kl = 0, mse = 0, kl_uniform = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t row = i * static_cast<std::size_t>(c.num_actions);
+    double top = -1e30, total = 0;
+    int legal = 0;
+    for (int a = 0; a < c.num_actions; ++a)
+      if (batch.legal[row + a]) top = std::max<double>(top, logits[row + a]), ++legal;
+    for (int a = 0; a < c.num_actions; ++a)
+      if (batch.legal[row + a]) total += std::exp(logits[row + a] - top);
+    for (int a = 0; a < c.num_actions; ++a) {
+      const double p = batch.policy[row + a];
+      if (p <= 0) continue;
+      kl += p * (std::log(p) - (logits[row + a] - top - std::log(total))) / static_cast<double>(n);
+      kl_uniform += p * (std::log(p) + std::log(legal)) / static_cast<double>(n);
+    }
+    mse += (values[i] - batch.value[i]) * (values[i] - batch.value[i]) / static_cast<double>(n);
+  }
+  // Positions seen with different outcomes (a pair's first plies, from the
+  // same armies) keep the variance of their outcomes: no net does better.
+  std::map<std::vector<float>, std::vector<float>> outcomes;
+  const auto width = static_cast<std::ptrdiff_t>(c.input_size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto first = batch.inputs.begin() + static_cast<std::ptrdiff_t>(i) * width;
+    outcomes[std::vector<float>(first, first + width)].push_back(batch.value[i]);
+  }
+  double floor = 0;
+  for (const auto& [planes, zs] : outcomes) {
+    double mean = 0;
+    for (float z : zs) mean += z / static_cast<double>(zs.size());
+    for (float z : zs) floor += (z - mean) * (z - mean) / static_cast<double>(n);
+  }
+  EXPECT_LT(kl, 0.1 * kl_uniform) << kl << " nats, uniform priors " << kl_uniform;
+  EXPECT_LT(mse, floor + 0.01) << "the floor " << floor;
+  EXPECT_GT(outcomes.size(), n / 2);
+  // Other setups cannot be dealt again from a seed: refused.
+  StrategoMatchConfig uniform = match;
+  uniform.guarded_setups = false;
+  EXPECT_THROW(run_stratego_match(uniform), ConfigError);
+}
+
 TEST(StrategoBots, GreedyBeatsRandomInSeatSwappedPairs) {
-  const double score = run_stratego_match({"greedy", "random", 60, 100, 3});
+  const double score = run_stratego_match({"greedy", "random", 60, 100, 3, false, ""});
   EXPECT_GT(score, 0.6);
 }
 

@@ -8,12 +8,15 @@
 //   - PIMC searches each deal knowing the coin: a guess now is +1 there,
 //     so it guesses (the strategy fusion error of determinization).
 //
-// A second game has the opponent hold the hidden card, see below.
+// A second game has the opponent hold the hidden card, see below. IS-PUCT
+// (the same tree searched by PUCT on an evaluator's priors and values) is
+// held to the same answers.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
+#include "engine/is_puct.h"
 #include "engine/ismcts.h"
 
 namespace arbor {
@@ -92,6 +95,24 @@ TEST(Ismcts, LooksBeforeGuessingBecauseItsTreeSplitsByWhatWasSeen) {
     SoIsmcts<PeekGame, CutoffRolloutEvaluator<PeekGame>> search(
         CutoffRolloutEvaluator<PeekGame>{0, false});
     EXPECT_EQ(search.search(kDeal, 3000, rng), PeekGame::kLook) << "seed " << seed;
+  }
+}
+
+TEST(IsPuct, LooksBeforeGuessingAndValuesTheLookAtItsWorth) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    IsPuct<PeekGame, UniformEvaluator> search(UniformEvaluator{});
+    EXPECT_EQ(search.search(kDeal, 3000, rng), PeekGame::kLook) << "seed " << seed;
+    int total = 0, looked = 0;
+    for (const auto& [a, n] : search.root_visits()) {
+      total += n;
+      if (a == PeekGame::kLook) looked = n;
+    }
+    EXPECT_EQ(total, 2999);  // the first iteration evaluated the root
+    EXPECT_GT(looked, 2700);
+    // Looking is worth +0.8; the visits to blind guesses (+0.25) pull the
+    // root's mean a little below.
+    EXPECT_NEAR(search.root_value(0), 0.8, 0.06) << "seed " << seed;
   }
 }
 
@@ -188,6 +209,20 @@ TEST(Ismcts, PlaysSafeAgainstAnOpponentThatChoosesByItsOwnHiddenCard) {
 TEST(Ismcts, AnOpponentBlindToItsOwnCardNeverCallsSoBoldLooksBetter) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
     EXPECT_EQ(call_game_choice(false, seed), CallGame::kBold) << "seed " << seed;
+}
+
+// IS-PUCT's opponent chooses by the statistics of the searcher's
+// information set, as SO-ISMCTS's blind opponent does (a net's priors at
+// its nodes would see its dealt card; uniform ones see nothing): it waits,
+// and bold (+0.2) beats safe (0).
+TEST(IsPuct, WithUniformPriorsItsOpponentIsBlindToItsCardAndBoldLooksBetter) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    IsPuct<CallGame, UniformEvaluator> search(UniformEvaluator{});
+    const Deal<CallGame> deal = [](Rng& r) { return CallGame{}.sample_state(0, r); };
+    EXPECT_EQ(search.search(deal, 4000, rng), CallGame::kBold) << "seed " << seed;
+    EXPECT_NEAR(search.root_value(0), 0.2, 0.06) << "seed " << seed;
+  }
 }
 
 }  // namespace

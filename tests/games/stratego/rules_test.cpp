@@ -403,6 +403,87 @@ TEST(StrategoDeal, WeightsOnTheFixedPiecesFollowTheWeightedMarginals) {
             exact_marginals(o, State::Setups::kGuarded).at(a6).at(kFlag) + 0.1);
 }
 
+std::vector<float> planes_of(const State& s) {
+  std::vector<float> planes(static_cast<std::size_t>(State::kPlanes * kCells));
+  s.encode(planes);
+  return planes;
+}
+
+// The cells where `plane` is set, and the value of a constant plane.
+std::vector<int> cells_on(const std::vector<float>& planes, int plane) {
+  std::vector<int> out;
+  for (int c = 0; c < kCells; ++c)
+    if (planes[static_cast<std::size_t>(plane * kCells + c)] != 0.0f) out.push_back(c);
+  return out;
+}
+float constant(const std::vector<float>& planes, int plane) {
+  const float v = planes[static_cast<std::size_t>(plane * kCells)];
+  for (int c = 1; c < kCells; ++c)
+    EXPECT_EQ(planes[static_cast<std::size_t>(plane * kCells + c)], v) << "plane " << plane;
+  return v;
+}
+
+TEST(StrategoPlanes, AHandSetCombatGivesEachSideWhatItSees) {
+  // Red's Marshal on c3 (cell 14) faces a Blue Scout on c4 (cell 20); the
+  // Flags on f1 (5) and a6 (30); every other piece is lost already.
+  State s = duel("rM", "b2");
+  std::vector<float> red = planes_of(s);
+  EXPECT_EQ(cells_on(red, 0), std::vector<int>{14});         // own Marshal
+  EXPECT_EQ(cells_on(red, 6), std::vector<int>{5});          // own Flag
+  EXPECT_EQ(cells_on(red, 15), (std::vector<int>{20, 30}));  // unknown, never moved
+  EXPECT_TRUE(cells_on(red, 14).empty());
+  EXPECT_EQ(cells_on(red, 29), (std::vector<int>{13, 16, 19, 22}));  // the lakes
+  // Blue's unseen ranks: one Scout of two, the Flag; the rest were lost.
+  const float unseen[7] = {0, 0, 0, 0.5f, 0, 0, 1};
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(constant(red, 22 + k), unseen[k]) << k;
+  EXPECT_EQ(constant(red, 30), 1.0f);
+  EXPECT_EQ(constant(red, 31), 0.0f);
+  for (int plane : {16, 17, 18, 19, 20, 21}) EXPECT_TRUE(cells_on(red, plane).empty()) << plane;
+  s.apply(move(s, "c3-c4"));  // the Marshal takes the Scout: both revealed
+  const std::vector<float> blue = planes_of(s);
+  EXPECT_EQ(cells_on(blue, 6), std::vector<int>{30});   // Blue's own Flag, all it has
+  EXPECT_EQ(cells_on(blue, 7), std::vector<int>{20});   // the enemy Marshal, revealed
+  EXPECT_EQ(cells_on(blue, 15), std::vector<int>{5});   // Red's Flag, unknown to Blue
+  EXPECT_EQ(cells_on(blue, 20), std::vector<int>{14});  // the enemy's last move
+  EXPECT_EQ(cells_on(blue, 21), std::vector<int>{20});
+  EXPECT_TRUE(cells_on(blue, 18).empty());
+  const float red_unseen[7] = {0, 0, 0, 0, 0, 0, 1};
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(constant(blue, 22 + k), red_unseen[k]) << k;
+  EXPECT_EQ(constant(blue, 30), 0.0f);
+  EXPECT_EQ(constant(blue, 31), 1.0f / kMaxPlies);
+}
+
+// Hidden ranks never reach the planes: every state dealt from the mover's
+// observation (other ranks behind the enemy's unknown pieces) encodes to
+// the same planes as the true state, over positions from random games.
+TEST(StrategoPlanes, DealsOfTheSameObservationEncodeAlike) {
+  Rng rng(2024);
+  int positions = 0, differing_deals = 0;
+  for (int game = 0; game < 12; ++game) {
+    State s = State::random(rng, game % 2 ? State::Setups::kGuarded : State::Setups::kUniform);
+    const int plies = 6 * game;
+    ActionList moves;
+    for (int ply = 0; ply <= plies && !s.is_terminal(); ++ply) {
+      if (ply % 6 == 0) {
+        const int mover = s.to_move();
+        const Observation o = s.observation(mover);
+        const std::vector<float> planes = planes_of(s);
+        ++positions;
+        for (int k = 0; k < 6; ++k) {
+          const State dealt = State::deal(o, rng);
+          ASSERT_EQ(dealt.observation(mover), o);
+          differing_deals += !(dealt == s);
+          EXPECT_EQ(planes_of(dealt), planes) << "game " << game << " ply " << ply;
+        }
+      }
+      s.legal_actions(moves);
+      s.apply(s.playout_action(moves, rng));
+    }
+  }
+  EXPECT_GE(positions, 40);
+  EXPECT_GE(differing_deals, 200);  // the deals did hide other ranks
+}
+
 TEST(StrategoBelief, PiecesThatCouldStepAndStayedStillLookFixed) {
   // Blue's Flag on a6 is boxed in by its Bomb and Marshal, which could
   // both step; Blue moves only its Scout. At each of its three turns three

@@ -1,0 +1,182 @@
+// Information-set PUCT: the tree of SO-ISMCTS (engine/ismcts.h: one node
+// per information set of the searcher, a fresh deal every iteration,
+// availability counts, a node per outcome a move reveals) searched the
+// AlphaZero way. The node an iteration reaches first is evaluated by a
+// policy-value evaluator on that iteration's deal: its value is backed up
+// in place of a rollout, its priors kept for the choices below it; inner
+// nodes choose by PUCT over the actions the deal allows, a child's
+// availability count standing in for the parent's visits.
+//
+// The evaluator is handed dealt states only. A net that encodes the
+// mover's observation (stratego::State::encode) so sees, at the
+// searcher's own nodes, the same planes in every deal, and at the
+// opponent's nodes what that opponent would see in the deal.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "engine/evaluator.h"
+#include "engine/ismcts.h"
+
+namespace arbor {
+
+template <Game S, class E>
+requires(E::kGivesPriors) class IsPuct {
+ public:
+  // `c_puct` as in the tree search; an action not yet tried is valued at
+  // its parent's value less `fpu_reduction` (for the player choosing).
+  explicit IsPuct(E evaluator, double c_puct = 1.5, double fpu_reduction = 0.2)
+      : evaluator_(std::move(evaluator)), c_puct_(c_puct), fpu_reduction_(fpu_reduction) {}
+
+  // The most visited root move after `iterations` deals (at least one;
+  // with `seconds` above 0, as many as fit in that time).
+  Action search(const Deal<S>& deal, int iterations, Rng& rng, double seconds = 0) {
+    nodes_.assign(1, Node{});
+    ActionList legal;
+    std::vector<float> priors;
+    std::vector<int> path;
+    const SearchBudget budget(iterations, seconds);
+    for (int it = 0; budget.allows(it); ++it) {
+      S s = deal(rng);
+      int index = 0;
+      path.assign(1, 0);
+      Returns value{};
+      while (true) {
+        if (s.is_terminal()) {
+          value = s.returns();
+          break;
+        }
+        s.legal_actions(legal);
+        Node& node = nodes_[static_cast<std::size_t>(index)];
+        if (!node.evaluated) {
+          priors.resize(legal.size());
+          value = evaluator_.evaluate(s, legal, priors, rng);
+          node.evaluated = true;
+          for (std::size_t i = 0; i < legal.size(); ++i)
+            node.priors.push_back({legal[i], priors[i]});
+          break;
+        }
+        const Action a = select(index, legal, s.to_move());
+        int child = find_child(index, a);
+        if (child < 0) child = add_child(index, a, s.to_move());
+        path.push_back(child);
+        index = outcome_node(child, s, a, path);
+        s.apply(a);
+      }
+      for (int i : path) {
+        Node& n = nodes_[static_cast<std::size_t>(i)];
+        ++n.visits;
+        n.sum[0] += value[0];
+        n.sum[1] += value[1];
+      }
+    }
+    const std::vector<std::pair<Action, int>> visits = root_visits();
+    Action best = kNoAction;
+    int most = -1;
+    for (const auto& [a, n] : visits)
+      if (n > most) most = n, best = a;
+    return best;
+  }
+
+  // The root's actions with their visits after the last search, in the
+  // order first tried: the policy a net learns from this search.
+  std::vector<std::pair<Action, int>> root_visits() const {
+    std::vector<std::pair<Action, int>> out;
+    if (nodes_.empty()) return out;
+    for (int child : nodes_[0].children) {
+      const Node& c = nodes_[static_cast<std::size_t>(child)];
+      out.push_back({c.action, c.visits});
+    }
+    return out;
+  }
+
+  // The root's mean value for the searcher (the player to move at it).
+  double root_value(int searcher) const {
+    const Node& root = nodes_.at(0);
+    return root.visits > 0 ? root.sum[static_cast<std::size_t>(searcher)] / root.visits : 0.0;
+  }
+
+  std::size_t nodes() const { return nodes_.size(); }
+
+ private:
+  struct Node {
+    Action action = kNoAction;
+    int mover = -1;  // who chose this node's action (-1: the root, an outcome)
+    int visits = 0, available = 0;
+    std::array<double, 2> sum{};  // both players' returns over the visits
+    bool evaluated = false;
+    std::vector<int> children;
+    std::vector<std::pair<Action, float>> priors;  // from the node's first evaluation
+  };
+
+  float prior_of(const Node& node, Action a, std::size_t legal) const {
+    for (const auto& [b, p] : node.priors)
+      if (b == a) return p;
+    // Legal in this deal but not in the first (an opponent's piece dealt
+    // another rank): a uniform share.
+    return 1.0f / static_cast<float>(legal);
+  }
+
+  // PUCT over the actions this deal allows; each existing child's
+  // availability counts this choice.
+  Action select(int index, const ActionList& legal, int to_move) {
+    const Node& node = nodes_[static_cast<std::size_t>(index)];
+    const double parent_q =
+        node.visits > 0 ? node.sum[static_cast<std::size_t>(to_move)] / node.visits : 0.0;
+    const double fpu = parent_q - fpu_reduction_;
+    Action best = legal[0];
+    double best_score = -std::numeric_limits<double>::infinity();
+    for (Action a : legal) {
+      const int child = find_child(index, a);
+      double q = fpu, n = 0, available = std::max(1, node.visits);
+      if (child >= 0) {
+        Node& c = nodes_[static_cast<std::size_t>(child)];
+        ++c.available;
+        available = c.available;
+        n = c.visits;
+        if (c.visits > 0) q = c.sum[static_cast<std::size_t>(to_move)] / c.visits;
+      }
+      const double u = c_puct_ * prior_of(node, a, legal.size()) * std::sqrt(available) / (1.0 + n);
+      if (q + u > best_score) best_score = q + u, best = a;
+    }
+    return best;
+  }
+
+  // As in SO-ISMCTS: after a move that reveals something, the information
+  // set is a node under the action's, one per outcome.
+  int outcome_node(int action_node, const S& s, Action a, std::vector<int>& path) {
+    int outcome = 0;
+    if constexpr (HasPublicOutcome<S>) outcome = s.public_outcome(a);
+    if (outcome == 0) return action_node;
+    int node = find_child(action_node, static_cast<Action>(-outcome));
+    if (node < 0) node = add_child(action_node, static_cast<Action>(-outcome), -1);
+    path.push_back(node);
+    return node;
+  }
+
+  int find_child(int index, Action a) const {
+    for (int child : nodes_[static_cast<std::size_t>(index)].children)
+      if (nodes_[static_cast<std::size_t>(child)].action == a) return child;
+    return -1;
+  }
+
+  int add_child(int index, Action a, int mover) {
+    Node n;
+    n.action = a;
+    n.mover = mover;
+    n.available = mover >= 0 ? 1 : 0;
+    nodes_.push_back(std::move(n));
+    const int child = static_cast<int>(nodes_.size()) - 1;
+    nodes_[static_cast<std::size_t>(index)].children.push_back(child);
+    return child;
+  }
+
+  E evaluator_;
+  double c_puct_, fpu_reduction_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace arbor

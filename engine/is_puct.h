@@ -84,13 +84,7 @@ requires(E::kGivesPriors) class IsPuct {
   // The root's actions with their visits after the last search, in the
   // order first tried: the policy a net learns from this search.
   std::vector<std::pair<Action, int>> root_visits() const {
-    std::vector<std::pair<Action, int>> out;
-    if (nodes_.empty()) return out;
-    for (int child : nodes_[0].children) {
-      const Node& c = nodes_[static_cast<std::size_t>(child)];
-      out.push_back({c.action, c.visits});
-    }
-    return out;
+    return info_tree::child_visits(nodes_, 0);
   }
 
   // The root's mean value for the searcher (the player to move at it).
@@ -104,9 +98,9 @@ requires(E::kGivesPriors) class IsPuct {
  private:
   struct Node {
     Action action = kNoAction;
-    int mover = -1;  // who chose this node's action (-1: the root, an outcome)
-    int visits = 0, available = 0;
-    std::array<double, 2> sum{};  // both players' returns over the visits
+    int mover = -1;                 // who chose this node's action (-1: the root, an outcome)
+    int visits = 0, available = 1;  // availability: the choices it was legal in
+    std::array<double, 2> sum{};    // both players' returns over the visits
     bool evaluated = false;
     std::vector<int> children;
     std::vector<std::pair<Action, float>> priors;  // from the node's first evaluation
@@ -145,33 +139,15 @@ requires(E::kGivesPriors) class IsPuct {
     return best;
   }
 
-  // As in SO-ISMCTS: after a move that reveals something, the information
-  // set is a node under the action's, one per outcome.
   int outcome_node(int action_node, const S& s, Action a, std::vector<int>& path) {
-    int outcome = 0;
-    if constexpr (HasPublicOutcome<S>) outcome = s.public_outcome(a);
-    if (outcome == 0) return action_node;
-    int node = find_child(action_node, static_cast<Action>(-outcome));
-    if (node < 0) node = add_child(action_node, static_cast<Action>(-outcome), -1);
-    path.push_back(node);
+    bool revealed = false;
+    const int node = info_tree::after_move(nodes_, action_node, s, a, revealed);
+    if (revealed) path.push_back(node);
     return node;
   }
-
-  int find_child(int index, Action a) const {
-    for (int child : nodes_[static_cast<std::size_t>(index)].children)
-      if (nodes_[static_cast<std::size_t>(child)].action == a) return child;
-    return -1;
-  }
-
+  int find_child(int index, Action a) const { return info_tree::find_child(nodes_, index, a); }
   int add_child(int index, Action a, int mover) {
-    Node n;
-    n.action = a;
-    n.mover = mover;
-    n.available = mover >= 0 ? 1 : 0;
-    nodes_.push_back(std::move(n));
-    const int child = static_cast<int>(nodes_.size()) - 1;
-    nodes_[static_cast<std::size_t>(index)].children.push_back(child);
-    return child;
+    return info_tree::add_child(nodes_, index, a, mover);
   }
 
   E evaluator_;

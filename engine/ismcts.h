@@ -132,6 +132,58 @@ Action pimc_search(const Deal<S>& deal, int determinizations, int playouts, Sear
   return static_cast<Action>(std::max_element(visits.begin(), visits.end()) - visits.begin());
 }
 
+// The tree both information-set searches grow (SO-ISMCTS here, IS-PUCT in
+// engine/is_puct.h): nodes in one vector, each with its action, the player
+// who chose it and its children's indices.
+namespace info_tree {
+
+template <class Node>
+int find_child(const std::vector<Node>& nodes, int index, Action a) {
+  for (int child : nodes[static_cast<std::size_t>(index)].children)
+    if (nodes[static_cast<std::size_t>(child)].action == a) return child;
+  return -1;
+}
+
+template <class Node>
+int add_child(std::vector<Node>& nodes, int index, Action a, int mover) {
+  Node n;
+  n.action = a;
+  n.mover = mover;
+  nodes.push_back(std::move(n));
+  const int child = static_cast<int>(nodes.size()) - 1;
+  nodes[static_cast<std::size_t>(index)].children.push_back(child);
+  return child;
+}
+
+// The searcher's information set after `a` in this deal: the action's
+// node, or when the move reveals something (a combat's ranks) a node under
+// it for what was revealed, so that later choices can depend on what was
+// seen (then `revealed` is set). Keyed by -outcome: never a legal action,
+// and no mover of its own.
+template <Game S, class Node>
+int after_move(std::vector<Node>& nodes, int action_node, const S& s, Action a, bool& revealed) {
+  int outcome = 0;
+  if constexpr (HasPublicOutcome<S>) outcome = s.public_outcome(a);
+  revealed = outcome != 0;
+  if (!revealed) return action_node;
+  const int node = find_child(nodes, action_node, static_cast<Action>(-outcome));
+  return node >= 0 ? node : add_child(nodes, action_node, static_cast<Action>(-outcome), -1);
+}
+
+// A node's actions with their visits, in the order first tried.
+template <class Node>
+std::vector<std::pair<Action, int>> child_visits(const std::vector<Node>& nodes, int index) {
+  std::vector<std::pair<Action, int>> out;
+  if (nodes.empty()) return out;
+  for (int child : nodes[static_cast<std::size_t>(index)].children) {
+    const Node& c = nodes[static_cast<std::size_t>(child)];
+    out.push_back({c.action, c.visits});
+  }
+  return out;
+}
+
+}  // namespace info_tree
+
 // SO-ISMCTS from the searcher's point of view.
 template <Game S, class Leaf>
 class SoIsmcts {
@@ -217,13 +269,7 @@ class SoIsmcts {
   // The root's actions with their visits after the last search, in the
   // order first tried: the policy a net learns from this search.
   std::vector<std::pair<Action, int>> root_visits() const {
-    std::vector<std::pair<Action, int>> out;
-    if (nodes_.empty()) return out;
-    for (int child : nodes_[0].children) {
-      const Node& c = nodes_[static_cast<std::size_t>(child)];
-      out.push_back({c.action, c.visits});
-    }
-    return out;
+    return info_tree::child_visits(nodes_, 0);
   }
 
  private:
@@ -264,35 +310,15 @@ class SoIsmcts {
     return nodes_[static_cast<std::size_t>(node)].keyed[static_cast<std::size_t>(i)];
   }
 
-  // The searcher's information set after `a` in this deal: the action's
-  // node, or when the move reveals something (a combat's ranks) a node
-  // under it for what was revealed, so that later choices can depend on
-  // what was seen. Selection reads only action nodes' statistics.
   int outcome_node(int action_node, const S& s, Action a, std::vector<Step>& path) {
-    int outcome = 0;
-    if constexpr (HasPublicOutcome<S>) outcome = s.public_outcome(a);
-    if (outcome == 0) return action_node;
-    // Keyed by -outcome: never a legal action, and no mover of its own.
-    int node = find_child(action_node, static_cast<Action>(-outcome));
-    if (node < 0) node = add_child(action_node, static_cast<Action>(-outcome), -1);
-    path.push_back({node, -1});
+    bool revealed = false;
+    const int node = info_tree::after_move(nodes_, action_node, s, a, revealed);
+    if (revealed) path.push_back({node, -1});
     return node;
   }
-
-  int find_child(int index, Action a) const {
-    for (int child : nodes_[static_cast<std::size_t>(index)].children)
-      if (nodes_[static_cast<std::size_t>(child)].action == a) return child;
-    return -1;
-  }
-
+  int find_child(int index, Action a) const { return info_tree::find_child(nodes_, index, a); }
   int add_child(int index, Action a, int mover) {
-    Node n;
-    n.action = a;
-    n.mover = mover;
-    nodes_.push_back(std::move(n));
-    const int child = static_cast<int>(nodes_.size()) - 1;
-    nodes_[static_cast<std::size_t>(index)].children.push_back(child);
-    return child;
+    return info_tree::add_child(nodes_, index, a, mover);
   }
 
   // UCB over the children legal in this deal, with the availability count

@@ -39,18 +39,24 @@ std::vector<State> positions(State::Setups setups) {
   return out;
 }
 
-// A freshly drawn (untrained) net on Stratego's observation planes, for
-// the learned bots: what they decide from must still be what they see.
-std::string untrained_net(const testing::TempDir& dir) {
+// A freshly drawn net on Stratego's observation planes and moves.
+nn::PolicyValueNet<float> stratego_net(int blocks, std::uint64_t seed) {
   nn::NetConfig c;
   c.input_planes = State::kPlanes;
   c.height = c.width = stratego::kSize;
   c.num_actions = stratego::kCells * stratego::kCells;
-  c.blocks = 2;
+  c.blocks = blocks;
   c.channels = 16;
   nn::PolicyValueNet<float> net(c);
-  Rng rng(7);
+  Rng rng(seed);
   net.init(rng);
+  return net;
+}
+
+// An untrained net's file, for the learned bots: what they decide from
+// must still be what they see.
+std::string untrained_net(const testing::TempDir& dir) {
+  const nn::PolicyValueNet<float> net = stratego_net(2, 7);
   const std::string path = dir.file("stratego.arbnn");
   nn::save_net(path, net, tag_of(State{}));
   return path;
@@ -224,15 +230,9 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
   }
   EXPECT_EQ(seeds.size(), 2u);  // pairs of games share their armies
   // Overfit: the net learns these targets, positions rebuilt from the seeds.
-  nn::NetConfig c;
-  c.input_planes = State::kPlanes;
-  c.height = c.width = stratego::kSize;
-  c.num_actions = stratego::kCells * stratego::kCells;
-  c.blocks = 1;
-  c.channels = 16;
-  nn::PolicyValueNet<float> net(c);
+  nn::PolicyValueNet<float> net = stratego_net(1, 11);
+  const nn::NetConfig& c = net.config();
   Rng rng(11);
-  net.init(rng);
   nn::OptimizerConfig oc;
   oc.kind = nn::OptimizerKind::kAdam;
   oc.lr.base = 3e-3;

@@ -88,37 +88,7 @@ TEST(FedAvg, OneLocalStepAveragedBySamplesIsOneCentralStepOnAllSamples) {
   EXPECT_THROW(federated_average(nets, weights, other), std::invalid_argument);
 }
 
-TEST(FedAvg, AFederatedDqnRunIsTheSameForASeedOnOneThreadOrTwo) {
-  FedAvgConfig c;
-  c.dqn.hidden = {16};
-  c.dqn.learning_starts = 100;
-  c.dqn.train_freq = 4;
-  c.dqn.gradient_steps = 1;
-  c.dqn.buffer = 1000;
-  c.local_steps = 200;
-  c.rounds = 3;
-  std::vector<EnvMaker<DiscreteControlEnv>> clients;
-  for (double length : {0.4, 0.6, 0.8})
-    clients.push_back([length] {
-      return std::make_unique<TimeLimit<CartPole>>(make_cartpole({1.0, 0.1, length}));
-    });
-  c.threads = 1;
-  const FedAvgResult one = fedavg_dqn(c, clients, 3);
-  c.threads = 2;
-  const FedAvgResult two = fedavg_dqn(c, clients, 3);
-  EXPECT_EQ(one.rounds, 3);
-  ASSERT_EQ(one.client_steps.size(), 3u);
-  for (long steps : one.client_steps) EXPECT_GE(steps, 600);
-  EXPECT_EQ(one.client_steps, two.client_steps);
-  for (std::size_t t = 0; t < one.global->tensors().size(); ++t)
-    EXPECT_EQ(one.global->tensors()[t].value, two.global->tensors()[t].value);
-  auto env = clients[0]();
-  const Evaluation ev = evaluate_q_net(*one.global, *env, 3, 11);
-  EXPECT_EQ(ev.returns.size(), 3u);
-  EXPECT_GE(ev.mean, 1.0);
-}
-
-// Small clients for the transport tests: three CartPoles, 3 rounds of 200 steps.
+// Small federated runs: three CartPoles, 3 rounds of 200 steps.
 FedAvgConfig small_config() {
   FedAvgConfig c;
   c.dqn.hidden = {16};
@@ -138,6 +108,25 @@ std::vector<EnvMaker<DiscreteControlEnv>> three_poles() {
       return std::make_unique<TimeLimit<CartPole>>(make_cartpole({1.0, 0.1, length}));
     });
   return clients;
+}
+
+TEST(FedAvg, AFederatedDqnRunIsTheSameForASeedOnOneThreadOrTwo) {
+  FedAvgConfig c = small_config();
+  const auto clients = three_poles();
+  c.threads = 1;
+  const FedAvgResult one = fedavg_dqn(c, clients, 3);
+  c.threads = 2;
+  const FedAvgResult two = fedavg_dqn(c, clients, 3);
+  EXPECT_EQ(one.rounds, 3);
+  ASSERT_EQ(one.client_steps.size(), 3u);
+  for (long steps : one.client_steps) EXPECT_GE(steps, 600);
+  EXPECT_EQ(one.client_steps, two.client_steps);
+  for (std::size_t t = 0; t < one.global->tensors().size(); ++t)
+    EXPECT_EQ(one.global->tensors()[t].value, two.global->tensors()[t].value);
+  auto env = clients[0]();
+  const Evaluation ev = evaluate_q_net(*one.global, *env, 3, 11);
+  EXPECT_EQ(ev.returns.size(), 3u);
+  EXPECT_GE(ev.mean, 1.0);
 }
 
 TEST(FedAvg, ClientsAsProcessesGiveTheRunOfClientsAsThreads) {

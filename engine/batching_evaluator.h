@@ -7,7 +7,8 @@
 //   int num_actions() const;
 //   void evaluate(const float* inputs, int batch, float* policy_logits, float* values);
 // values[i] is from the view of the player to move in position i. The
-// backend is called from the batcher thread only.
+// backend is called by one thread at a time: the batcher, or with batches
+// of one each caller in turn, under the queue's lock.
 //
 // Callers block until their batch is done: the batcher waits for up to
 // max_batch requests, or max_wait after the first, whichever comes first.
@@ -48,9 +49,12 @@ class BatchQueue {
     inputs_.resize(static_cast<std::size_t>(config_.max_batch * backend_.input_size()));
     logits_.resize(static_cast<std::size_t>(config_.max_batch * backend_.num_actions()));
     values_.resize(static_cast<std::size_t>(config_.max_batch));
-    thread_ = std::thread([this] { run(); });
+    // Batches of one need no batcher: each caller runs the net itself, in
+    // turn, without two thread hand-offs an evaluation.
+    if (config_.max_batch > 1) thread_ = std::thread([this] { run(); });
   }
   ~BatchQueue() {
+    if (!thread_.joinable()) return;
     {
       std::lock_guard lock(mutex_);
       stop_ = true;
@@ -64,6 +68,12 @@ class BatchQueue {
   // One position: `input` holds input_size() floats, `logits` receives
   // num_actions() floats. Blocks until evaluated. Thread-safe.
   float evaluate(const float* input, float* logits) {
+    if (!thread_.joinable()) {
+      std::lock_guard lock(mutex_);
+      backend_.evaluate(input, 1, logits, values_.data());
+      batch_sizes_.push_back(1);
+      return values_[0];
+    }
     Request r{input, logits, 0.0f, false};
     std::unique_lock lock(mutex_);
     queue_.push_back(&r);

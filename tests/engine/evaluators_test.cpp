@@ -52,11 +52,13 @@ void expected(const tictactoe::State& s, std::vector<float>& priors, float& v) {
   v = FakeNet::value(planes.data());
 }
 
+// Batches of eight through the batcher thread, and of one, which each
+// caller runs itself: the same answers.
 TEST(BatchingEvaluator, GivesTheNetsPriorsAndValue) {
   FakeNet net;
-  for (bool symmetry : {false, true}) {
+  for (const auto& [symmetry, batch] : {std::pair{false, 8}, {true, 8}, {false, 1}, {true, 1}}) {
     auto queue = std::make_shared<BatchQueue<FakeNet>>(
-        net, BatchingConfig{8, std::chrono::microseconds(100), symmetry});
+        net, BatchingConfig{batch, std::chrono::microseconds(100), symmetry});
     BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, symmetry);
     Rng rng(3);
     int checked = 0;
@@ -109,37 +111,42 @@ TEST(BatchingEvaluator, CacheAnswersRepeatsWithoutTheNet) {
 }
 
 TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {
-  FakeNet net;
-  auto queue = std::make_shared<BatchQueue<FakeNet>>(
-      net, BatchingConfig{4, std::chrono::microseconds(2000), false});
-  const auto positions = testing::reachable_positions(tictactoe::State{});
-  std::atomic<int> wrong{0};
-  std::vector<std::thread> callers;
-  for (int t = 0; t < 4; ++t)
-    callers.emplace_back([&, t] {
-      BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, false);
-      Rng rng(static_cast<std::uint64_t>(t));
-      for (std::size_t i = static_cast<std::size_t>(t); i < 800; i += 4) {
-        const auto& s = positions[i];
-        ActionList actions;
-        s.legal_actions(actions);
-        std::vector<float> priors(actions.size()), want;
-        float v = 0;
-        const Returns r = eval.evaluate(s, actions, priors, rng);
-        expected(s, want, v);
-        if (std::fabs(r[s.to_move()] - v) > 1e-6f) ++wrong;
-        for (std::size_t k = 0; k < want.size(); ++k)
-          if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
-      }
-    });
-  for (auto& c : callers) c.join();
-  EXPECT_EQ(wrong.load(), 0);
-  const auto sizes = queue->batch_sizes();
-  int total = 0;
-  for (int n : sizes) total += n;
-  EXPECT_EQ(total, 800);
-  EXPECT_GT(*std::max_element(sizes.begin(), sizes.end()), 1) << "no batching happened";
-  EXPECT_LE(*std::max_element(sizes.begin(), sizes.end()), 4);
+  for (const int batch : {4, 1}) {
+    FakeNet net;
+    auto queue = std::make_shared<BatchQueue<FakeNet>>(
+        net, BatchingConfig{batch, std::chrono::microseconds(2000), false});
+    const auto positions = testing::reachable_positions(tictactoe::State{});
+    std::atomic<int> wrong{0};
+    std::vector<std::thread> callers;
+    for (int t = 0; t < 4; ++t)
+      callers.emplace_back([&, t] {
+        BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, false);
+        Rng rng(static_cast<std::uint64_t>(t));
+        for (std::size_t i = static_cast<std::size_t>(t); i < 800; i += 4) {
+          const auto& s = positions[i];
+          ActionList actions;
+          s.legal_actions(actions);
+          std::vector<float> priors(actions.size()), want;
+          float v = 0;
+          const Returns r = eval.evaluate(s, actions, priors, rng);
+          expected(s, want, v);
+          if (std::fabs(r[s.to_move()] - v) > 1e-6f) ++wrong;
+          for (std::size_t k = 0; k < want.size(); ++k)
+            if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
+        }
+      });
+    for (auto& c : callers) c.join();
+    EXPECT_EQ(wrong.load(), 0);
+    const auto sizes = queue->batch_sizes();
+    int total = 0;
+    for (int n : sizes) total += n;
+    EXPECT_EQ(total, 800);
+    if (batch > 1) {
+      EXPECT_GT(*std::max_element(sizes.begin(), sizes.end()), 1) << "no batching";
+    }
+    EXPECT_LE(*std::max_element(sizes.begin(), sizes.end()), batch);
+    EXPECT_LE(net.largest, batch);
+  }
 }
 
 TEST(BatchingEvaluator, DrivesATwoThreadPuctSearch) {

@@ -63,7 +63,8 @@ class Seat {
 // plies before the material value), rollout (captures or random), c (UCB1's
 // exploration; isnet: c_puct), opponent (sighted or blind: whether
 // SO-ISMCTS's opponent chooses knowing the piece it moves), stillness and
-// model (isnet and net: the weight file).
+// model (isnet and net: the weight file) and lambda (isnet: the share of a
+// rollout in a leaf's value).
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
                            stratego::State::Setups setups) {
   StrategoBotSettings s;
@@ -105,6 +106,10 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
             throw ConfigError("bot '" + spec + "': stillness must be a number >= 0");
         } else if (key == "ms") {
           s.seconds = positive_number(spec, key, value) / 1000.0;
+        } else if (key == "lambda") {
+          s.lambda = real_number(value);
+          if (!(s.lambda >= 0 && s.lambda <= 1))
+            throw ConfigError("bot '" + spec + "': lambda is a number in [0, 1]");
         } else if (key == "model") {
           if (value.empty()) throw ConfigError("bot '" + spec + "': model is a weight file");
           s.model = value;
@@ -114,7 +119,7 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
                             "' (playouts, ms, deals, depth, rollout, c, opponent, stillness, "
-                            "model)");
+                            "model, lambda)");
         }
         start = comma + 1;
       }

@@ -20,6 +20,7 @@
 #include "core/random_argmax.h"
 #include "engine/is_puct.h"
 #include "engine/ismcts.h"
+#include "engine/mixed_evaluator.h"
 #include "games/stratego/belief.h"
 #include "games/stratego/state.h"
 
@@ -40,6 +41,9 @@ struct StrategoBotSettings {
   bool informed_rollouts = true;  // the game's capture-first playout moves, or uniform ones
   double c_uct = 0;     // UCB1 exploration on values in [0, 1] (isnet: c_puct); 0: the bot's own
   std::string model{};  // isnet and net: the weight file
+  // isnet: a leaf's value mixes the net's v with a cut-off rollout's z by
+  // lambda, as AlphaGo did: (1 - lambda) v + lambda z; 0: the net alone.
+  double lambda = 0;
   bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
   // PIMC and SO-ISMCTS: deal the Bomb and Flag by how long each piece has
   // stood still (games/stratego/belief.h), with this strength; 0: by the
@@ -183,6 +187,12 @@ class IsmctsStrategoBot final : public StrategoBot {
   stratego::StillnessBelief belief_;
 };
 
+// A cut-off rollout as the leaf mix's rollout (engine/mixed_evaluator.h).
+struct StrategoRollout {
+  CutoffRolloutEvaluator<stratego::State> playout;
+  Returns operator()(const stratego::State& s, Rng& rng) const { return playout.rollout(s, rng); }
+};
+
 // The learned bots: a policy-value net on the mover's observation planes
 // (stratego::State::encode), searched by IS-PUCT over the same deals as
 // SO-ISMCTS, or its policy alone.
@@ -193,7 +203,8 @@ class NetStrategoBot final : public StrategoBot {
         rng_(s.seed),
         net_(std::make_unique<LoadedNetForSearch<stratego::State>>(s.model, stratego::State{},
                                                                    "bot " + s.kind + ": model")),
-        search_(net_->evaluator(), s.c_uct > 0 ? s.c_uct : kIsPuctExploration),
+        search_(Leaf{net_->evaluator(), static_cast<float>(s.lambda), StrategoRollout{rollouts(s)}},
+                s.c_uct > 0 ? s.c_uct : kIsPuctExploration),
         searches_(search),
         belief_(s.stillness) {}
   Action choose(const stratego::Observation& obs) override {
@@ -218,11 +229,11 @@ class NetStrategoBot final : public StrategoBot {
   }
 
  private:
-  using Eval = LoadedNetForSearch<stratego::State>::Eval;
+  using Leaf = MixedEvaluator<LoadedNetForSearch<stratego::State>::Eval, StrategoRollout>;
   StrategoBotSettings s_;
   Rng rng_;
   std::unique_ptr<LoadedNetForSearch<stratego::State>> net_;  // outlives the search's evaluator
-  IsPuct<stratego::State, Eval> search_;
+  IsPuct<stratego::State, Leaf> search_;
   bool searches_;
   stratego::StillnessBelief belief_;
 };

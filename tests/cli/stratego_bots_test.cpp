@@ -179,6 +179,11 @@ TEST(StrategoBots, TheLearnedSearcherPlaysTheLadderAndRefusesABadNet) {
       testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
                             "net:model=" + model, "--white", "random", "--games", "2"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  // The leaf value mixed with rollouts, and budgets by time.
+  const auto mixed = testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
+                                           "isnet:ms=5,lambda=0.5,model=" + model, "--white",
+                                           "pimc:ms=5", "--games", "2"});
+  ASSERT_EQ(mixed.exit_code, 0) << mixed.err;
   StrategoBotSettings cfg;
   cfg.kind = "isnet";
   EXPECT_THROW(make_stratego_bot(cfg), ConfigError);  // no model
@@ -360,6 +365,8 @@ TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {
            {"pimc:c=-1", "c must be a positive number"},
            {"ismcts:opponent=all", "opponent is sighted or blind"},
            {"ismcts:stillness=-1", "stillness must be a number >= 0"},
+           {"isnet:lambda=2", "lambda is a number in [0, 1]"},
+           {"pimc:ms=0", "ms must be a positive number"},
            {"pimc:deals=2,depth", "'depth' is not key=value"},
            {"pimc:foo=1", "no option 'foo'"},
            {"ismcts:12x", "the budget after ':' must be a positive number"}}) {

@@ -583,9 +583,13 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
               "The worker's name, stored with its games (each machine of a fleet its own)");
   }
   if (phases & 2) add_train(*opts, *cfg);
-  if (phases == 2)  // a store of another pipeline's games has no generation 0 yet
+  if (phases == 2) {  // a store of another pipeline's games has no generation 0 yet
     opts->add("preset", &cfg->preset, "Net preset of generation 0, when the store has none",
               {"tiny", "small", "medium"});
+    opts->add("init-model", &cfg->init_model,
+              "Weight file copied as generation 0 when the store has none (training goes on "
+              "from a shipped net)");
+  }
   if (phases & 4) add_gate(*opts, *cfg, (phases & 1) == 0);
   if (phases == 7) {
     opts->add("iterations", &cfg->iterations, "Cycles of selfplay, train, gate", 1, 1'000'000);

@@ -15,6 +15,13 @@ grep -q "guarded setups" "$out/uniform.txt" || { cat "$out/uniform.txt"; fail "n
 grep -q "train: generation 0 -> 1" "$out/train.txt" || { cat "$out/train.txt"; fail "no generation 1"; }
 model=$out/stratego-models/gen-0001.arbnn
 [[ -f $model ]] || fail "no net at $model"
+# A run goes on from a shipped net: generation 0 of a new store is its copy.
+"$arbor" match --game stratego --black ismcts:40 --white ismcts:40 --games 2 --setups guarded \
+  --store "$out/more.sqlite" > /dev/null
+"$arbor" train --game stratego --db "$out/more.sqlite" --init-model "$model" --steps 2 --batch 8 \
+  > /dev/null
+[[ $(sqlite3 "$out/more.sqlite" "SELECT count(*) FROM models WHERE generation = 0 AND metrics LIKE '%copy of $model%'") == 1 ]] ||
+  fail "generation 0 is not the given net"
 bash "$here/tools/stratego_ladder" 2 20 guarded ismcts pimc "isnet:model=$model" > "$out/ladder.txt"
 grep -Eq "a \(isnet:model=.*\) against b \(pimc\).*(reaches|below) 70%" "$out/ladder.txt" ||
   { cat "$out/ladder.txt"; fail "no learned rung"; }

@@ -15,7 +15,8 @@ target_compile_definitions(cli_rl_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor
 add_dependencies(cli_rl_test arbor)
 arbor_test(cli_stratego_test stratego_bots_test.cpp)
 target_link_libraries(cli_stratego_test PRIVATE arbor_cli_lib)
-target_compile_definitions(cli_stratego_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>")
+target_compile_definitions(cli_stratego_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>"
+  ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(cli_stratego_test arbor)
 arbor_test(cli_alphago_test SLOW alphago_cli_test.cpp)
 target_link_libraries(cli_alphago_test PRIVATE arbor_selfplay arbor_nn arbor_games)

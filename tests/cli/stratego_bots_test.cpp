@@ -296,6 +296,17 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
   EXPECT_THROW(run_stratego_match(uniform), ConfigError);
 }
 
+// The shipped net (models/stratego-isnet.arbnn) loads as Stratego's and,
+// searched or alone, beats a random player in seat-swapped pairs.
+TEST(StrategoBots, TheShippedNetBeatsRandom) {
+  const std::string model = std::string(ARBOR_MODELS_DIR) + "/stratego-isnet.arbnn";
+  const double searched =
+      run_stratego_match({"isnet:playouts=100,model=" + model, "random", 10, 100, 5, true, ""});
+  EXPECT_GE(searched, 0.9);
+  const double alone = run_stratego_match({"net:model=" + model, "random", 10, 100, 5, true, ""});
+  EXPECT_GE(alone, 0.8);
+}
+
 TEST(StrategoBots, GreedyBeatsRandomInSeatSwappedPairs) {
   const double score = run_stratego_match({"greedy", "random", 60, 100, 3, false, ""});
   EXPECT_GT(score, 0.6);

@@ -13,6 +13,8 @@
 // opponent's nodes what that opponent would see in the deal.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>

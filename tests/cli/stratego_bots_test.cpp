@@ -243,7 +243,13 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
   oc.lr.base = 3e-3;
   nn::Optimizer opt(oc, net);
   selfplay::TrainConfig tc;
+  // The sanitizer (Debug) build trains a few steps for the code path and
+  // leaves the fit to the Release build.
+#ifdef NDEBUG
   tc.steps = 200;
+#else
+  tc.steps = 10;
+#endif
   tc.batch = static_cast<int>(samples.size());
   tc.l2 = 0;
   const selfplay::DealtStart<State> dealt(stratego_game_start);
@@ -287,9 +293,11 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
     for (float z : zs) mean += z / static_cast<double>(zs.size());
     for (float z : zs) floor += (z - mean) * (z - mean) / static_cast<double>(n);
   }
+  EXPECT_GT(outcomes.size(), n / 2);
+#ifdef NDEBUG
   EXPECT_LT(kl, 0.1 * kl_uniform) << kl << " nats, uniform priors " << kl_uniform;
   EXPECT_LT(mse, floor + 0.01) << "the floor " << floor;
-  EXPECT_GT(outcomes.size(), n / 2);
+#endif
   // Other setups cannot be dealt again from a seed: refused.
   StrategoMatchConfig uniform = match;
   uniform.guarded_setups = false;
@@ -300,10 +308,21 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
 // searched or alone, beats a random player in seat-swapped pairs.
 TEST(StrategoBots, TheShippedNetBeatsRandom) {
   const std::string model = std::string(ARBOR_MODELS_DIR) + "/stratego-isnet.arbnn";
+  // The sanitizer (Debug) build plays the code paths; the Release build
+  // checks the figures on 10 games each.
+#ifdef NDEBUG
+  const int games = 10;
+#else
+  const int games = 2;
+#endif
   const double searched =
-      run_stratego_match({"isnet:playouts=100,model=" + model, "random", 10, 100, 5, true, ""});
+      run_stratego_match({"isnet:playouts=100,model=" + model, "random", games, 100, 5, true, ""});
+  const double alone =
+      run_stratego_match({"net:model=" + model, "random", games, 100, 5, true, ""});
+#ifndef NDEBUG
+  GTEST_SKIP() << "the figures are checked in the Release build";
+#endif
   EXPECT_GE(searched, 0.9);
-  const double alone = run_stratego_match({"net:model=" + model, "random", 10, 100, 5, true, ""});
   EXPECT_GE(alone, 0.8);
 }
 

@@ -43,6 +43,7 @@ struct MatchConfig {
   std::int64_t seed = 1;           // stratego: setups and bots
   std::string setups = "uniform";  // stratego: uniform or guarded
   std::string store;               // stratego: the sample store the games are added to
+  std::string worker = "match";    // stratego: the stored games' worker name
   int games = 10;
   int first_game = 1;  // number of the first game: a resumed series goes on with new seeds
   int size = 0;        // 0: 9 for Go, 15 for gomoku
@@ -509,7 +510,7 @@ int run_match(MatchConfig cfg) {
     if (cfg.a.empty() || cfg.b.empty())
       throw ConfigError("both --black and --white bots are needed (random, greedy, pimc, ismcts)");
     run_stratego_match({cfg.a, cfg.b, cfg.games, cfg.playouts, static_cast<std::uint64_t>(cfg.seed),
-                        cfg.setups == "guarded", cfg.store});
+                        cfg.setups == "guarded", cfg.store, cfg.worker});
     return 0;
   }
   if (!cfg.store.empty())
@@ -631,6 +632,9 @@ Command add_match_command(CLI::App& parent) {
                "Stratego: add every game to this sample store (a SQLite file or postgresql:// "
                "URI; source stratego, a sample a searching bot's move) for `arbor train --game "
                "stratego`; guarded setups only");
+  options->add("worker", &cfg->worker,
+               "Stratego: the worker name the stored games carry (a loop tells its generations "
+               "apart by it)");
   options->add("size", &cfg->size, "Board size (0: 9 for Go, 15 for gomoku)", 0, gomoku::kMaxSize);
   options->add("rule", &cfg->rule, "Gomoku: five or more wins, or exactly five",
                {"freestyle", "exact"});

@@ -63,8 +63,10 @@ class Seat {
 // plies before the material value), rollout (captures or random), c (UCB1's
 // exploration; isnet: c_puct), opponent (sighted or blind: whether
 // SO-ISMCTS's opponent chooses knowing the piece it moves), stillness and
-// model (isnet and net: the weight file) and lambda (isnet: the share of a
-// rollout in a leaf's value).
+// model (isnet and net: the weight file), lambda (isnet: the share of a
+// rollout in a leaf's value), explore (ismcts, isnet: the first plies whose
+// move is drawn by the root visits) and noise (isnet: the root's Dirichlet
+// share), the last two for self-play.
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
                            stratego::State::Setups setups) {
   StrategoBotSettings s;
@@ -113,13 +115,19 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
         } else if (key == "model") {
           if (value.empty()) throw ConfigError("bot '" + spec + "': model is a weight file");
           s.model = value;
+        } else if (key == "explore") {
+          s.explore_plies = value == "0" ? 0 : positive_number(spec, key, value);
+        } else if (key == "noise") {
+          s.root_noise = real_number(value);
+          if (!(s.root_noise >= 0 && s.root_noise <= 1))
+            throw ConfigError("bot '" + spec + "': noise is a number in [0, 1]");
         } else if (key == "c") {
           s.c_uct = real_number(value);
           if (!(s.c_uct > 0)) throw ConfigError("bot '" + spec + "': c must be a positive number");
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
                             "' (playouts, ms, deals, depth, rollout, c, opponent, stillness, "
-                            "model, lambda)");
+                            "model, lambda, explore, noise)");
         }
         start = comma + 1;
       }
@@ -182,7 +190,7 @@ double run_stratego_match(const StrategoMatchConfig& cfg) {
       for (selfplay::SampleRecord& sample : record.samples)
         sample.z = state.winner() < 0 ? 0.0f : state.winner() == sample.to_move ? 1.0f : -1.0f;
       record.seed = setup_seed;
-      record.worker = "match";
+      record.worker = cfg.worker;
       record.result = state.winner() < 0 ? 0.0f : state.winner() == 0 ? 1.0f : -1.0f;
       record.seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

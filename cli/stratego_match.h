@@ -8,10 +8,10 @@
 namespace arbor::cli {
 
 struct StrategoMatchConfig {
-  // "random", "greedy", "pimc", "ismcts" or "oracle" (UCT that sees the
-  // true state: the bound), optionally ":PLAYOUTS" or
-  // ":key=value,..." (playouts, deals, depth, rollout=captures|random, c,
-  // opponent=sighted|blind, stillness)
+  // "random", "greedy", "pimc", "ismcts", "isnet", "net" or "oracle" (UCT
+  // that sees the true state: the bound), optionally ":PLAYOUTS" or
+  // ":key=value,..." (playouts, ms, deals, depth, rollout=captures|random,
+  // c, opponent=sighted|blind, stillness, model, lambda, explore, noise)
   std::string a, b;
   int games = 200;
   int playouts = 2000;
@@ -23,6 +23,7 @@ struct StrategoMatchConfig {
   // --game stratego`. Needs guarded setups, which the trainer deals again
   // from each game's seed.
   std::string store;
+  std::string worker = "match";  // the stored games' worker name
 };
 
 // Prints one line per game and a summary; returns a's score in [0, 1].

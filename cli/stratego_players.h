@@ -45,6 +45,12 @@ struct StrategoBotSettings {
   // lambda, as AlphaGo did: (1 - lambda) v + lambda z; 0: the net alone.
   double lambda = 0;
   bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
+  // Self-play's exploration (ismcts, isnet): in the game's first
+  // `explore_plies` plies the move is drawn in proportion to the root
+  // visits, not the most visited; isnet mixes Dirichlet noise into its root
+  // priors by `root_noise`.
+  int explore_plies = 0;
+  double root_noise = 0;
   // PIMC and SO-ISMCTS: deal the Bomb and Flag by how long each piece has
   // stood still (games/stratego/belief.h), with this strength; 0: by the
   // counts alone.
@@ -67,6 +73,20 @@ inline SearchConfig uct_config(const StrategoBotSettings& s) {
   c.c_uct = static_cast<float>(s.c_uct > 0 ? s.c_uct : kPimcExploration);
   c.max_memory = std::size_t{64} << 20;
   return c;
+}
+
+// The searchers' move: the most visited, or in a game's first
+// `explore_plies` plies one drawn in proportion to the visits.
+inline Action searched_move(Action most_visited, const std::vector<std::pair<Action, int>>& visits,
+                            int ply, int explore_plies, Rng& rng) {
+  if (ply >= explore_plies) return most_visited;
+  long total = 0;
+  for (const auto& [a, n] : visits) total += n;
+  if (total <= 0) return most_visited;
+  long pick = static_cast<long>(rng.uniform(static_cast<std::uint32_t>(total)));
+  for (const auto& [a, n] : visits)
+    if ((pick -= n) < 0) return a;
+  return most_visited;
 }
 
 class StrategoBot {
@@ -176,7 +196,8 @@ class IsmctsStrategoBot final : public StrategoBot {
     const Deal<stratego::State> deal = [&obs, this](Rng& r) {
       return belief_.deal(obs, r, s_.setups);
     };
-    return search_.search(deal, s_.playouts, rng_);
+    const Action best = search_.search(deal, s_.playouts, rng_, s_.seconds);
+    return searched_move(best, search_.root_visits(), obs.ply, s_.explore_plies, rng_);
   }
   std::vector<std::pair<Action, int>> last_visits() const override { return search_.root_visits(); }
 
@@ -206,13 +227,18 @@ class NetStrategoBot final : public StrategoBot {
         search_(Leaf{net_->evaluator(), static_cast<float>(s.lambda), StrategoRollout{rollouts(s)}},
                 s.c_uct > 0 ? s.c_uct : kIsPuctExploration),
         searches_(search),
-        belief_(s.stillness) {}
+        belief_(s.stillness) {
+    search_.set_root_noise(static_cast<float>(s.root_noise));
+  }
   Action choose(const stratego::Observation& obs) override {
     belief_.observe(obs);
     const Deal<stratego::State> deal = [&obs, this](Rng& r) {
       return belief_.deal(obs, r, s_.setups);
     };
-    if (searches_) return search_.search(deal, s_.playouts, rng_, s_.seconds);
+    if (searches_) {
+      const Action best = search_.search(deal, s_.playouts, rng_, s_.seconds);
+      return searched_move(best, search_.root_visits(), obs.ply, s_.explore_plies, rng_);
+    }
     // The planes are the mover's observation: any deal gives the same.
     const stratego::State s = deal(rng_);
     ActionList moves;

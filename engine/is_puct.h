@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -32,6 +33,14 @@ requires(E::kGivesPriors) class IsPuct {
   // its parent's value less `fpu_reduction` (for the player choosing).
   explicit IsPuct(E evaluator, double c_puct = 1.5, double fpu_reduction = 0.2)
       : evaluator_(std::move(evaluator)), c_puct_(c_puct), fpu_reduction_(fpu_reduction) {}
+
+  // Self-play's exploration: Dirichlet noise mixed into the root's priors
+  // by `epsilon` (0: none), with `alpha` (0: 10 over the root's moves, as
+  // the tree search takes it).
+  void set_root_noise(float epsilon, float alpha = 0) {
+    noise_epsilon_ = epsilon;
+    noise_alpha_ = alpha;
+  }
 
   // The most visited root move after `iterations` deals (at least one;
   // with `seconds` above 0, as many as fit in that time).
@@ -59,6 +68,7 @@ requires(E::kGivesPriors) class IsPuct {
           node.evaluated = true;
           for (std::size_t i = 0; i < legal.size(); ++i)
             node.priors.push_back({legal[i], priors[i]});
+          if (index == 0) add_root_noise(node, rng);
           break;
         }
         const Action a = select(index, legal, s.to_move());
@@ -108,6 +118,22 @@ requires(E::kGivesPriors) class IsPuct {
     std::vector<std::pair<Action, float>> priors;  // from the node's first evaluation
   };
 
+  // The root's moves are the same in every deal (the searcher's pieces are
+  // its own), so its first evaluation's priors are all it will use.
+  void add_root_noise(Node& root, Rng& rng) const {
+    if (noise_epsilon_ <= 0 || root.priors.empty()) return;
+    const float alpha =
+        noise_alpha_ > 0 ? noise_alpha_ : 10.0f / static_cast<float>(root.priors.size());
+    std::gamma_distribution<float> gamma(alpha, 1.0f);
+    std::vector<float> noise(root.priors.size());
+    float total = 0;
+    for (float& x : noise) total += (x = gamma(rng));
+    if (!(total > 0)) return;
+    for (std::size_t i = 0; i < noise.size(); ++i)
+      root.priors[i].second =
+          (1 - noise_epsilon_) * root.priors[i].second + noise_epsilon_ * noise[i] / total;
+  }
+
   float prior_of(const Node& node, Action a, std::size_t legal) const {
     for (const auto& [b, p] : node.priors)
       if (b == a) return p;
@@ -154,6 +180,7 @@ requires(E::kGivesPriors) class IsPuct {
 
   E evaluator_;
   double c_puct_, fpu_reduction_;
+  float noise_epsilon_ = 0, noise_alpha_ = 0;
   std::vector<Node> nodes_;
 };
 

@@ -202,6 +202,81 @@ TEST(StrategoBots, TheLearnedSearcherPlaysTheLadderAndRefusesABadNet) {
   EXPECT_NE(refused.err.find("model"), std::string::npos) << refused.err;
 }
 
+// A budget by time (ms=) sets the length of every searcher's search: one
+// few iterations by count, many in 20 ms.
+TEST(StrategoBots, TimeBudgetsSetTheSearchersLength) {
+  const testing::TempDir dir;
+  const std::string model = untrained_net(dir);
+  const State s = positions(State::Setups::kGuarded).front();
+  for (const char* kind : {"ismcts", "isnet"}) {
+    StrategoBotSettings cfg;
+    cfg.kind = kind;
+    cfg.model = model;
+    cfg.playouts = 3;
+    const auto iterations = [&](double seconds) {
+      cfg.seconds = seconds;
+      auto bot = make_stratego_bot(cfg);
+      bot->choose(s.observation(s.to_move()));
+      long n = 0;
+      for (const auto& [a, v] : bot->last_visits()) n += v;
+      return n;
+    };
+    EXPECT_LE(iterations(0), 3) << kind;
+    EXPECT_GT(iterations(0.02), 30) << kind;
+  }
+}
+
+// Self-play's exploration: explore=K draws the first K plies' moves by the
+// root visits (so seeds differ where the most visited move does not), and
+// isnet's root noise moves its visits.
+TEST(StrategoBots, SelfPlayExplorationDrawsEarlyMovesAndNoisesTheRoot) {
+  const testing::TempDir dir;
+  const std::string model = untrained_net(dir);
+  Rng setup(5);
+  const State s = State::random(setup, State::Setups::kGuarded);
+  for (const char* kind : {"ismcts", "isnet"}) {
+    StrategoBotSettings cfg;
+    cfg.kind = kind;
+    cfg.model = model;
+    cfg.playouts = 200;
+    std::set<Action> drawn, greedy;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      cfg.seed = seed;
+      for (int explore : {0, 4}) {
+        cfg.explore_plies = explore;
+        auto bot = make_stratego_bot(cfg);
+        const Action a = bot->choose(s.observation(s.to_move()));
+        int most = -1, of_a = 0;
+        Action best = kNoAction;
+        for (const auto& [b, v] : bot->last_visits()) {
+          if (v > most) most = v, best = b;
+          if (b == a) of_a = v;
+        }
+        EXPECT_GT(of_a, 0) << kind;  // a move the search tried
+        if (explore == 0) {
+          EXPECT_EQ(a, best) << kind;
+          greedy.insert(a);
+        } else {
+          drawn.insert(a);
+        }
+      }
+    }
+    EXPECT_GT(drawn.size(), greedy.size()) << kind;
+  }
+  StrategoBotSettings cfg;
+  cfg.kind = "isnet";
+  cfg.model = model;
+  cfg.playouts = 200;
+  const auto visits = [&](double noise) {
+    cfg.root_noise = noise;
+    auto bot = make_stratego_bot(cfg);
+    bot->choose(s.observation(s.to_move()));
+    return bot->last_visits();
+  };
+  EXPECT_EQ(visits(0), visits(0));
+  EXPECT_NE(visits(0), visits(0.5));
+}
+
 // The learning data of `arbor match --store`: each stored game replays from
 // the armies its seed deals to the result stored; each sample's policy is
 // the searcher's root visits over legal moves and its z the outcome for its

@@ -15,13 +15,22 @@ grep -q "guarded setups" "$out/uniform.txt" || { cat "$out/uniform.txt"; fail "n
 grep -q "train: generation 0 -> 1" "$out/train.txt" || { cat "$out/train.txt"; fail "no generation 1"; }
 model=$out/stratego-models/gen-0001.arbnn
 [[ -f $model ]] || fail "no net at $model"
-# A run goes on from a shipped net: generation 0 of a new store is its copy.
-"$arbor" match --game stratego --black ismcts:40 --white ismcts:40 --games 2 --setups guarded \
-  --store "$out/more.sqlite" > /dev/null
-"$arbor" train --game stratego --db "$out/more.sqlite" --init-model "$model" --steps 2 --batch 8 \
-  > /dev/null
-[[ $(sqlite3 "$out/more.sqlite" "SELECT count(*) FROM models WHERE generation = 0 AND metrics LIKE '%copy of $model%'") == 1 ]] ||
+# The Zero loop goes on from a shipped net (generation 0 of its store is a
+# copy), a generation at a time, and resumes where it stopped.
+zero=$out/zero
+INIT=$model STEPS=2 BATCH=8 EVAL=2 EVAL_MS=5 bash "$here/tools/stratego_zero" "$zero" 2 2 20 \
+  > "$out/zero.txt"
+q() { sqlite3 "$zero/stratego.sqlite" "$1"; }
+[[ $(q "SELECT count(*) FROM models WHERE generation = 0 AND metrics LIKE '%copy of $model%'") == 1 ]] ||
   fail "generation 0 is not the given net"
+[[ $(q "SELECT group_concat(worker) FROM (SELECT worker FROM games ORDER BY worker)") == gen0-0,gen0-1,gen1-0,gen1-1 ]] ||
+  fail "not a game a worker and generation: $(q "SELECT group_concat(worker) FROM games")"
+[[ $(q "SELECT count(*) FROM samples s JOIN games g ON g.id = s.game WHERE g.worker LIKE 'gen1-%'") -gt 10 ]] ||
+  fail "too few samples of generation 1"
+grep -q "generation 2 against pimc:ms=5: [0-9.]* of 2" "$out/zero.txt" || { cat "$out/zero.txt"; fail "no evaluation"; }
+INIT=$model STEPS=2 BATCH=8 bash "$here/tools/stratego_zero" "$zero" 3 2 20 > "$out/zero2.txt"
+[[ $(q "SELECT count(*) FROM games") == 6 && $(q "SELECT max(generation) FROM models") == 3 ]] ||
+  { cat "$out/zero2.txt"; fail "the resumed loop did not play generation 2 alone and train 3"; }
 bash "$here/tools/stratego_ladder" 2 20 guarded ismcts pimc "isnet:model=$model" > "$out/ladder.txt"
 grep -Eq "a \(isnet:model=.*\) against b \(pimc\).*(reaches|below) 70%" "$out/ladder.txt" ||
   { cat "$out/ladder.txt"; fail "no learned rung"; }

@@ -412,7 +412,7 @@ class PostgresStore final : public Store {
     const PgResult meta = db_.query("SELECT to_regclass('meta') IS NOT NULL");
     if (meta.text(0, 0) != "t") return 0;
     const PgResult r = db_.query("SELECT value FROM meta WHERE key = 'schema_version'");
-    return r.rows() == 0 ? 0 : std::stoi(r.text(0, 0));
+    return r.rows() == 0 ? 0 : rows::schema_version_of(r.text(0, 0), db_.location());
   }
 
   void migrate() {

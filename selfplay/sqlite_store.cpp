@@ -59,12 +59,13 @@ class SqliteStore final : public Store {
  public:
   SqliteStore(const std::string& path, bool create) : db_(path, create) { migrate(); }
   SqliteStore(const std::string& path, Database::ReadOnly) : db_(path, Database::ReadOnly{}) {
-    int version = 0;
+    std::string text = "0";
     try {
       Statement get(db_.handle(), "SELECT value FROM meta WHERE key = 'schema_version'");
-      if (get.step()) version = std::stoi(get.text(0));
+      if (get.step()) text = get.text(0);
     } catch (const StoreError&) {  // no meta table: not a store, or an empty one
     }
+    const int version = rows::schema_version_of(text, db_.path());
     if (version != kSchemaVersion)
       throw StoreError(db_.path() + ": opened read-only, and its schema version " +
                        std::to_string(version) + " is not this build's (" +
@@ -440,7 +441,7 @@ class SqliteStore final : public Store {
       int version = 0;
       {  // finished before the migrations: an open read would lock their tables
         Statement get(db_.handle(), "SELECT value FROM meta WHERE key = 'schema_version'");
-        if (get.step()) version = std::stoi(get.text(0));
+        if (get.step()) version = rows::schema_version_of(get.text(0), db_.path());
       }
       if (version > kSchemaVersion)
         throw StoreError(db_.path() + ": schema version " + std::to_string(version) +

@@ -26,6 +26,19 @@ std::string join_moves(const std::vector<int>& moves) {
   return s;
 }
 
+int schema_version_of(const std::string& text, const std::string& where) {
+  int version = -1;
+  std::size_t used = 0;
+  try {
+    version = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || version < 0)
+    throw StoreError(where + ": schema version '" + text + "' is not a number (a damaged store?)");
+  return version;
+}
+
 std::vector<int> split_moves(const std::string& s, const std::string& where) {
   std::vector<int> out;
   std::istringstream in(s);

@@ -14,6 +14,9 @@ namespace arbor::selfplay::rows {
 
 std::string now_utc();  // ISO 8601, seconds, UTC
 std::string join_moves(const std::vector<int>& moves);
+// The meta table's schema version; throws StoreError naming `where` when
+// the text is not a version (a damaged store).
+int schema_version_of(const std::string& text, const std::string& where);
 // Throws StoreError naming `where` on a damaged list.
 std::vector<int> split_moves(const std::string& s, const std::string& where);
 // A game's moves split at a sample's `ply`: those before it (the position

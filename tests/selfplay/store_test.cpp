@@ -473,7 +473,7 @@ TEST_P(StoreTest, EightWriterProcessesAndATrainerAtOnce) {
   EXPECT_EQ(store->training_logs().size(), 4u);
 }
 
-TEST_P(StoreTest, ANewerSchemaIsRefusedAndNothingIsLost) {
+TEST_P(StoreTest, ANewerOrDamagedSchemaIsRefusedAndNothingIsLost) {
   const std::string path = fresh();
   open_store(path)->add_game(synthetic_game(1, "w"));
   raw_exec(path, "UPDATE meta SET value = '99' WHERE key = 'schema_version'");
@@ -489,6 +489,22 @@ TEST_P(StoreTest, ANewerSchemaIsRefusedAndNothingIsLost) {
       const std::string want = read_only ? "schema version 99 is not this build's"
                                          : "schema version 99 is newer than this build knows";
       EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  }
+  // A damaged version text (a store file written over): a clear error.
+  raw_exec(path, "UPDATE meta SET value = '7x' WHERE key = 'schema_version'");
+  for (const bool read_only : {false, true}) {
+    try {
+      if (read_only) {
+        open_store_read_only(path);
+      } else {
+        open_store(path, false);
+      }
+      ADD_FAILURE() << "opened a store of schema '7x'";
+    } catch (const StoreError& e) {
+      EXPECT_NE(std::string(e.what()).find("schema version '7x' is not a number"),
+                std::string::npos)
+          << e.what();
     }
   }
   raw_exec(path, "UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +

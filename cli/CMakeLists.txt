@@ -7,7 +7,7 @@ target_link_libraries(arbor_cli_options PUBLIC arbor_engine arbor_selfplay CLI11
   tomlplusplus::tomlplusplus)
 
 # Everything but main(), so tests can call the subcommands' workloads.
-add_library(arbor_cli_lib STATIC shipped_models.cpp play.cpp duel.cpp game_players.cpp gtp_command.cpp gomocup_command.cpp match.cpp stratego_match.cpp
+add_library(arbor_cli_lib STATIC shipped_models.cpp play.cpp duel.cpp game_players.cpp gtp_command.cpp gomocup_command.cpp match.cpp stratego_match.cpp stratego_belief.cpp
   bench.cpp bench_search.cpp bench_nn.cpp nn_command.cpp store_command.cpp zero.cpp report.cpp rl_command.cpp rl_board_experiments.cpp
   alphago/run.cpp alphago/expert_data.cpp alphago/sl_train.cpp alphago/rollout_train.cpp
   alphago/rl_policy.cpp alphago/value_net.cpp)

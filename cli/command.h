@@ -36,5 +36,6 @@ Command add_rollout_train_command(CLI::App& parent);
 Command add_rl_policy_command(CLI::App& parent);
 Command add_value_games_command(CLI::App& parent);
 Command add_value_train_command(CLI::App& parent);
+Command add_belief_train_command(CLI::App& parent);
 
 }  // namespace arbor::cli

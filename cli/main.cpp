@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   commands.push_back(arbor::cli::add_train_command(app));
   commands.push_back(arbor::cli::add_gate_command(app));
   commands.push_back(arbor::cli::add_loop_command(app));
+  commands.push_back(arbor::cli::add_belief_train_command(app));
   commands.push_back(arbor::cli::add_report_command(app));
   commands.push_back(arbor::cli::add_store_command(app));
   commands.push_back(arbor::cli::add_expert_games_command(app));

@@ -66,7 +66,8 @@ class Seat {
 // model (isnet and net: the weight file), lambda (isnet: the share of a
 // rollout in a leaf's value), explore (ismcts, isnet: the first plies whose
 // move is drawn by the root visits) and noise (isnet: the root's Dirichlet
-// share), the last two for self-play.
+// share), the last two for self-play, and belief (pimc, ismcts, isnet: a
+// conduct belief's table, `arbor belief-train`).
 StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t seed,
                            stratego::State::Setups setups) {
   StrategoBotSettings s;
@@ -115,6 +116,9 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
         } else if (key == "model") {
           if (value.empty()) throw ConfigError("bot '" + spec + "': model is a weight file");
           s.model = value;
+        } else if (key == "belief") {
+          if (value.empty()) throw ConfigError("bot '" + spec + "': belief is a table file");
+          s.belief = value;
         } else if (key == "explore") {
           s.explore_plies = value == "0" ? 0 : positive_number(spec, key, value);
         } else if (key == "noise") {
@@ -127,7 +131,7 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
                             "' (playouts, ms, deals, depth, rollout, c, opponent, stillness, "
-                            "model, lambda, explore, noise)");
+                            "model, lambda, belief, explore, noise)");
         }
         start = comma + 1;
       }

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "cli/options.h"
@@ -55,6 +57,9 @@ struct StrategoBotSettings {
   // stood still (games/stratego/belief.h), with this strength; 0: by the
   // counts alone.
   double stillness = 0;
+  // PIMC, SO-ISMCTS and isnet: deal every hidden rank by a conduct belief
+  // learned from games (`arbor belief-train`), this table; empty: none.
+  std::string belief{};
   // How the game's setups are drawn, which both sides know: the searchers
   // deal only armies such a setup can have placed.
   stratego::State::Setups setups = stratego::State::Setups::kUniform;
@@ -88,6 +93,36 @@ inline Action searched_move(Action most_visited, const std::vector<std::pair<Act
     if ((pick -= n) < 0) return a;
   return most_visited;
 }
+
+// The deals a searcher draws from its observation: by the stillness
+// belief, or by a learned conduct belief when the settings name one.
+class StrategoDeals {
+ public:
+  explicit StrategoDeals(const StrategoBotSettings& s)
+      : setups_(s.setups), stillness_(s.stillness) {
+    if (s.belief.empty()) return;
+    try {
+      conduct_ = stratego::ConductBelief::load(s.belief);
+    } catch (const std::runtime_error& e) {
+      throw ConfigError("bot " + s.kind + ": belief: " + e.what());
+    }
+  }
+  // Once a turn, before the search.
+  void observe(const stratego::Observation& obs) {
+    if (conduct_)
+      conduct_->observe(obs, setups_);
+    else
+      stillness_.observe(obs);
+  }
+  stratego::State deal(const stratego::Observation& obs, Rng& rng) const {
+    return conduct_ ? conduct_->deal(obs, rng) : stillness_.deal(obs, rng, setups_);
+  }
+
+ private:
+  stratego::State::Setups setups_;
+  stratego::StillnessBelief stillness_;
+  std::optional<stratego::ConductBelief> conduct_;
+};
 
 class StrategoBot {
  public:
@@ -167,13 +202,10 @@ class GreedyStrategoBot final : public StrategoBot {
 
 class PimcStrategoBot final : public StrategoBot {
  public:
-  explicit PimcStrategoBot(const StrategoBotSettings& s)
-      : s_(s), rng_(s.seed), belief_(s.stillness) {}
+  explicit PimcStrategoBot(const StrategoBotSettings& s) : s_(s), rng_(s.seed), deals_(s) {}
   Action choose(const stratego::Observation& obs) override {
-    belief_.observe(obs);
-    const Deal<stratego::State> deal = [&obs, this](Rng& r) {
-      return belief_.deal(obs, r, s_.setups);
-    };
+    deals_.observe(obs);
+    const Deal<stratego::State> deal = [&obs, this](Rng& r) { return deals_.deal(obs, r); };
     return pimc_search<stratego::State>(deal, s_.determinizations, s_.playouts, uct_config(s_),
                                         rollouts(s_), rng_, s_.seconds);
   }
@@ -181,7 +213,7 @@ class PimcStrategoBot final : public StrategoBot {
  private:
   StrategoBotSettings s_;
   Rng rng_;
-  stratego::StillnessBelief belief_;
+  StrategoDeals deals_;
 };
 
 class IsmctsStrategoBot final : public StrategoBot {
@@ -190,12 +222,10 @@ class IsmctsStrategoBot final : public StrategoBot {
       : s_(s),
         rng_(s.seed),
         search_(rollouts(s), s.c_uct > 0 ? s.c_uct : kIsmctsExploration, s.sighted_opponent),
-        belief_(s.stillness) {}
+        deals_(s) {}
   Action choose(const stratego::Observation& obs) override {
-    belief_.observe(obs);
-    const Deal<stratego::State> deal = [&obs, this](Rng& r) {
-      return belief_.deal(obs, r, s_.setups);
-    };
+    deals_.observe(obs);
+    const Deal<stratego::State> deal = [&obs, this](Rng& r) { return deals_.deal(obs, r); };
     const Action best = search_.search(deal, s_.playouts, rng_, s_.seconds);
     return searched_move(best, search_.root_visits(), obs.ply, s_.explore_plies, rng_);
   }
@@ -205,7 +235,7 @@ class IsmctsStrategoBot final : public StrategoBot {
   StrategoBotSettings s_;
   Rng rng_;
   SoIsmcts<stratego::State, CutoffRolloutEvaluator<stratego::State>> search_;
-  stratego::StillnessBelief belief_;
+  StrategoDeals deals_;
 };
 
 // A cut-off rollout as the leaf mix's rollout (engine/mixed_evaluator.h).
@@ -227,14 +257,12 @@ class NetStrategoBot final : public StrategoBot {
         search_(Leaf{net_->evaluator(), static_cast<float>(s.lambda), StrategoRollout{rollouts(s)}},
                 s.c_uct > 0 ? s.c_uct : kIsPuctExploration),
         searches_(search),
-        belief_(s.stillness) {
+        deals_(s) {
     search_.set_root_noise(static_cast<float>(s.root_noise));
   }
   Action choose(const stratego::Observation& obs) override {
-    belief_.observe(obs);
-    const Deal<stratego::State> deal = [&obs, this](Rng& r) {
-      return belief_.deal(obs, r, s_.setups);
-    };
+    deals_.observe(obs);
+    const Deal<stratego::State> deal = [&obs, this](Rng& r) { return deals_.deal(obs, r); };
     if (searches_) {
       const Action best = search_.search(deal, s_.playouts, rng_, s_.seconds);
       return searched_move(best, search_.root_visits(), obs.ply, s_.explore_plies, rng_);
@@ -261,7 +289,7 @@ class NetStrategoBot final : public StrategoBot {
   std::unique_ptr<LoadedNetForSearch<stratego::State>> net_;  // outlives the search's evaluator
   IsPuct<stratego::State, Leaf> search_;
   bool searches_;
-  stratego::StillnessBelief belief_;
+  StrategoDeals deals_;
 };
 
 // Not a player: UCT on the true state, the opponent's hidden ranks in

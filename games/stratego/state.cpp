@@ -387,8 +387,7 @@ FixedSquares pick_fixed(bool bomb, bool flag, const FixedVector<int, 8>& flag_sq
 
 }  // namespace
 
-State State::deal(const Observation& obs, Rng& rng, Setups prior,
-                  const std::array<double, kCells>* fixed_weight) {
+State State::of_observation(const Observation& obs) {
   State s(Empty{});
   s.cells_ = obs.cells;
   s.captured_ = obs.captured;
@@ -400,6 +399,25 @@ State State::deal(const Observation& obs, Rng& rng, Setups prior,
   s.last_to_ = obs.last_to;
   s.shuttles_ = obs.shuttles;
   s.setup_cells_ = obs.setup_cells;
+  return s;
+}
+
+State State::with_hidden_ranks(const Observation& obs, const std::array<Rank, kCells>& ranks) {
+  State s = of_observation(obs);
+  const int enemy = 1 - obs.player;
+  for (int c = 0; c < kCells; ++c) {
+    Piece& p = s.cells_[static_cast<std::size_t>(c)];
+    if (p.owner == enemy && p.rank == kNoRank) {
+      p.rank = ranks[static_cast<std::size_t>(c)];
+      ARBOR_CHECK(p.rank != kNoRank);
+    }
+  }
+  return s;
+}
+
+State State::deal(const Observation& obs, Rng& rng, Setups prior,
+                  const std::array<double, kCells>* fixed_weight) {
+  State s = of_observation(obs);
   const int enemy = 1 - obs.player;
   // The enemy's ranks not yet seen: the army less the lost and the revealed.
   std::array<int, 13> left{};

@@ -143,6 +143,11 @@ class State {
   static State deal(const Observation& obs, Rng& rng, Setups prior = Setups::kUniform,
                     const std::array<double, kCells>* fixed_weight = nullptr);
 
+  // The state of the observation with each unknown enemy piece given the
+  // rank `ranks` holds for its square (a belief's deal; the caller keeps
+  // to the ranks not yet seen).
+  static State with_hidden_ranks(const Observation& obs, const std::array<Rank, kCells>& ranks);
+
   std::string action_to_string(Action a) const;
   std::optional<Action> parse_action(std::string_view text) const;
   std::string to_string() const;            // everything (for logs and tests)
@@ -173,6 +178,8 @@ class State {
  private:
   struct Empty {};
   explicit State(Empty) {}
+  // Everything of the observation; the unknown enemy pieces without ranks.
+  static State of_observation(const Observation& obs);
   void add_moves(int from, ActionList& out) const;
   bool shuttle_forbidden(int from, int to) const;
   void finish_if_stuck();

@@ -65,9 +65,19 @@ std::string untrained_net(const testing::TempDir& dir) {
 TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
   const testing::TempDir dir;
   const std::string model = untrained_net(dir);
+  // A conduct belief that weighs ranks unevenly, for the bots marked "*".
+  const std::string belief = dir.file("belief.txt");
+  {
+    stratego::ConductBelief::Table table;
+    Rng rng(3);
+    for (auto& row : table)
+      for (double& x : row) x = 0.1 + rng.uniform_double();
+    std::ofstream out(belief);
+    stratego::ConductBelief(table).save(out);
+  }
   for (const auto setups : {State::Setups::kUniform, State::Setups::kGuarded}) {
-    for (const char* kind :
-         {"random", "greedy", "pimc", "ismcts", "pimc+", "ismcts+", "isnet", "net"}) {
+    for (const char* kind : {"random", "greedy", "pimc", "ismcts", "pimc+", "ismcts+", "pimc*",
+                             "ismcts*", "isnet", "isnet*", "net"}) {
       for (const State& s : positions(setups)) {
         const int me = s.to_move();
         Rng rng(99);
@@ -78,6 +88,7 @@ TEST(StrategoBots, DecisionsDependOnlyOnTheObservation) {
         cfg.kind = kind;
         // "+": with the belief that reads the enemy's last move.
         if (cfg.kind.back() == '+') cfg.kind.pop_back(), cfg.stillness = 1;
+        if (cfg.kind.back() == '*') cfg.kind.pop_back(), cfg.belief = belief;
         cfg.playouts = 300;
         cfg.seed = 5;
         cfg.setups = setups;
@@ -474,6 +485,8 @@ TEST(StrategoBots, MatchSpecsTakeOptionsAndRefuseBadOnes) {
            {"pimc:ms=0", "ms must be a positive number"},
            {"pimc:deals=2,depth", "'depth' is not key=value"},
            {"pimc:foo=1", "no option 'foo'"},
+           {"ismcts:belief=/nonexistent/belief.txt", "cannot read the belief table"},
+           {"isnet:noise=2", "noise is a number in [0, 1]"},
            {"ismcts:12x", "the budget after ':' must be a positive number"}}) {
     const auto bad = testing::run_process({ARBOR_BINARY, "match", "--game", "stratego", "--black",
                                            spec, "--white", "greedy", "--games", "2"});

@@ -9,6 +9,12 @@
 #include <functional>
 #include <map>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
 #include "games/stratego/belief.h"
 #include "games/stratego/state.h"
 
@@ -264,8 +270,11 @@ using Marginals = std::map<int, std::map<int, double>>;  // cell -> rank -> chan
 // the guarded prior, only those with the Flag on the setup's back row
 // behind a piece.
 // With `weight`, each way counts weight[Bomb's square] * weight[Flag's].
+// With `piece_weight`, each way counts the product over pieces of
+// piece_weight(square, rank).
 Marginals exact_marginals(const Observation& o, State::Setups prior = State::Setups::kUniform,
-                          const std::array<double, kCells>* weight = nullptr) {
+                          const std::array<double, kCells>* weight = nullptr,
+                          const std::function<double(int, int)>& piece_weight = nullptr) {
   const int enemy = 1 - o.player;
   std::vector<int> cells;
   std::vector<int> ranks;
@@ -303,6 +312,8 @@ Marginals exact_marginals(const Observation& o, State::Setups prior = State::Set
     for (std::size_t i = 0; i < cells.size(); ++i)
       if (weight != nullptr && (ranks[i] == kBomb || ranks[i] == kFlag))
         w *= (*weight)[static_cast<std::size_t>(cells[i])];
+    if (piece_weight)
+      for (std::size_t i = 0; i < cells.size(); ++i) w *= piece_weight(cells[i], ranks[i]);
     total += w;
     for (std::size_t i = 0; i < cells.size(); ++i) count[cells[i]][ranks[i]] += w;
   } while (std::next_permutation(ranks.begin(), ranks.end()));
@@ -528,6 +539,180 @@ TEST(StrategoBelief, PiecesThatCouldStepAndStayedStillLookFixed) {
                                    "rM . . . . rF")
                      .observation(0));
   EXPECT_DOUBLE_EQ(belief.weights()[b6], 1.0);
+}
+
+// The conduct belief with every likelihood 1 is the exact deal: its
+// marginals are the enumeration's, and its draws follow them.
+TEST(StrategoConductBelief, AFlatTableDealsAsTheExactDeal) {
+  const Observation o = guarded_study();
+  for (const auto prior : {State::Setups::kUniform, State::Setups::kGuarded}) {
+    ConductBelief belief;
+    belief.observe(o, prior);
+    const auto exact = exact_marginals(o, prior);
+    const auto marginals = belief.marginals();
+    for (const auto& [cell, m] : exact)
+      for (int r = 0; r < RankDealer::kRanks; ++r) {
+        const auto it = m.find(rank_of_index(r));
+        EXPECT_NEAR(marginals[static_cast<std::size_t>(cell)][static_cast<std::size_t>(r)],
+                    it == m.end() ? 0.0 : it->second, 1e-12)
+            << "cell " << cell << " rank " << r;
+      }
+    expect_deals_follow(o, exact, 80, [&](Rng& rng) { return belief.deal(o, rng); });
+  }
+}
+
+// With a table of likelihoods, every labelling counts the product of its
+// pieces' likelihoods for their conduct classes: the marginals match the
+// weighted enumeration exactly, and the draws follow them.
+TEST(StrategoConductBelief, EachPieceWeighsByTheLikelihoodOfItsConduct) {
+  // Blue's pieces have done different things: c5 stepped twice forward,
+  // f5 once, the rest never moved.
+  State s = State::from_board(
+      "bF b2 . . . bB "
+      ". . b3 . . bM "
+      ". ~ . bG ~ . "
+      ". ~ . . ~ . "
+      "rM . . . rS . "
+      "r2 r3 . . . rF");
+  const Observation start = s.observation(0);
+  ConductBelief::Table table;
+  Rng rng(12);
+  for (auto& row : table)
+    for (double& x : row) x = 0.05 + rng.uniform_double();
+  ConductBelief belief(table);
+  belief.observe(start, State::Setups::kGuarded);
+  for (const char* m : {"b1-c1", "c5-c4", "c1-b1", "c4-c3", "b1-c1", "f5-f4"}) {
+    s.apply(move(s, m));
+    if (s.to_move() == 0) belief.observe(s.observation(0), State::Setups::kGuarded);
+  }
+  const Observation o = s.observation(0);
+  const int c3 = 2 * kSize + 2;
+  EXPECT_EQ(belief.tracker().at(c3).moves, 2);
+  EXPECT_EQ(belief.tracker().at(c3).advance, 2);
+  EXPECT_FALSE(belief.tracker().at(c3).retreated);
+  const auto weight = [&](int cell, int rank) {
+    const int k = ConductTracker::conduct_class(belief.tracker().at(cell), o.ply);
+    return table[static_cast<std::size_t>(k)]
+                [static_cast<std::size_t>(rank_index(static_cast<Rank>(rank)))];
+  };
+  const auto exact = exact_marginals(o, State::Setups::kGuarded, nullptr, weight);
+  const auto marginals = belief.marginals();
+  for (const auto& [cell, m] : exact)
+    for (const auto& [rank, p] : m)
+      EXPECT_NEAR(marginals[static_cast<std::size_t>(cell)]
+                           [static_cast<std::size_t>(rank_index(static_cast<Rank>(rank)))],
+                  p, 1e-12)
+          << "cell " << cell << " rank " << rank;
+  expect_deals_follow(o, exact, 81, [&](Rng& r) { return belief.deal(o, r); });
+}
+
+// What the tracker carries: steps, the farthest advance, contact, retreat,
+// and the back row a piece set up on, moving with the piece.
+TEST(StrategoConductBelief, TheTrackerFollowsEachPiece) {
+  State s = State::from_board(
+      "bF . . . . bB "
+      ". . bM . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . rS . . . "
+      ". . . . . rF");
+  ConductTracker t;
+  t.observe(s.observation(0));
+  const int c5 = 4 * kSize + 2, c4 = 3 * kSize + 2, c3 = 2 * kSize + 2, f6 = 5 * kSize + 5;
+  EXPECT_TRUE(t.at(f6).back_row);
+  EXPECT_EQ(t.at(c5).moves, 0);
+  for (const char* m : {"c2-d2", "c5-c4", "d2-c2", "c4-c3"}) s.apply(move(s, m));
+  t.observe(s.observation(0));  // one observation a turn: the move c5-c4 was missed, c4-c3 seen
+  s.apply(move(s, "c2-d2"));
+  s.apply(move(s, "c3-c4"));  // back
+  t.observe(s.observation(0));
+  EXPECT_EQ(t.at(c4).moves, 2);
+  EXPECT_TRUE(t.at(c4).retreated);
+  EXPECT_EQ(t.at(c3).moves, 0);  // nothing stands there now
+  EXPECT_FALSE(t.at(c4).back_row);
+}
+
+// A belief learned from games predicts the ranks of held-out games' hidden
+// pieces better than the uniform deal (lower log-loss of the true rank)
+// when the games' pieces act by their ranks: here a mover that picks the
+// Marshal's moves 8 times and the General's 4 times as often as another
+// piece's.
+TEST(StrategoConductBelief, ALearnedTableBeatsTheUniformDealOnHeldOutGames) {
+  const auto game = [](std::uint64_t seed) {
+    Rng rng(seed);
+    State s = State::random(rng, State::Setups::kGuarded);
+    const State start = s;
+    std::vector<Action> moves;
+    ActionList legal;
+    while (!s.is_terminal() && moves.size() < 60) {
+      s.legal_actions(legal);
+      double total = 0;
+      std::vector<double> odds;
+      for (Action a : legal) {
+        const Rank r = s.at(a / kCells).rank;
+        odds.push_back(r == kMarshal ? 8 : r == kGeneral ? 4 : 1);
+        total += odds.back();
+      }
+      double pick = rng.uniform_double() * total;
+      std::size_t i = 0;
+      while (i + 1 < odds.size() && (pick -= odds[i]) >= 0) ++i;
+      moves.push_back(legal[i]);
+      s.apply(legal[i]);
+    }
+    return std::pair{start, moves};
+  };
+  ConductCounts counts;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    const auto [start, moves] = game(seed);
+    counts.add_game(start, moves);
+  }
+  EXPECT_GT(counts.pieces(), 10000);
+  // Save and load: the table survives its text.
+  std::stringstream text;
+  ConductBelief(counts.likelihoods()).save(text);
+  const std::string path =
+      ::testing::TempDir() + "arbor-stratego-belief-" + std::to_string(::getpid()) + ".txt";
+  { std::ofstream(path) << text.str(); }
+  const ConductBelief learned = ConductBelief::load(path);
+  double loss_learned = 0, loss_uniform = 0;
+  long n = 0;
+  for (std::uint64_t seed = 1001; seed <= 1100; ++seed) {
+    auto [start, moves] = game(seed);
+    std::array<ConductBelief, 2> a{learned, learned}, u;
+    State s = start;
+    for (std::size_t ply = 0; ply < moves.size(); ++ply) {
+      const int me = s.to_move();
+      const Observation o = s.observation(me);
+      a[static_cast<std::size_t>(me)].observe(o, State::Setups::kGuarded);
+      u[static_cast<std::size_t>(me)].observe(o, State::Setups::kGuarded);
+      const auto pa = a[static_cast<std::size_t>(me)].marginals();
+      const auto pu = u[static_cast<std::size_t>(me)].marginals();
+      for (int c = 0; c < kCells; ++c) {
+        const Piece& seen = o.cells[static_cast<std::size_t>(c)];
+        if (seen.owner != 1 - me || seen.rank != kNoRank) continue;
+        const auto r = static_cast<std::size_t>(rank_index(s.at(c).rank));
+        loss_learned -= std::log(std::max(pa[static_cast<std::size_t>(c)][r], 1e-12));
+        loss_uniform -= std::log(std::max(pu[static_cast<std::size_t>(c)][r], 1e-12));
+        ++n;
+      }
+      s.apply(moves[ply]);
+    }
+  }
+  ASSERT_GT(n, 1000);
+  loss_learned /= static_cast<double>(n);
+  loss_uniform /= static_cast<double>(n);
+  EXPECT_LT(loss_learned, loss_uniform - 0.1) << loss_learned << " nats against " << loss_uniform;
+  // A damaged table is refused with its file and row.
+  { std::ofstream(path) << "arbor stratego conduct belief 1\n1 2 x\n"; }
+  try {
+    ConductBelief::load(path);
+    ADD_FAILURE() << "loaded a damaged table";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("row 1"), std::string::npos) << e.what();
+  }
+  { std::ofstream(path) << "not a table\n"; }
+  EXPECT_THROW(ConductBelief::load(path), std::runtime_error);
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -11,6 +11,17 @@ db=$out/stratego.sqlite
 if "$arbor" match --game stratego --black ismcts:40 --white ismcts:40 --games 2 --store "$db" \
   > "$out/uniform.txt" 2>&1; then fail "uniform setups were stored"; fi
 grep -q "guarded setups" "$out/uniform.txt" || { cat "$out/uniform.txt"; fail "no clear error"; }
+# The conduct belief from the same games, measured on the newest, and a
+# searcher dealing by it.
+"$arbor" belief-train --db "$db" --out "$out/belief.txt" --holdout 1 > "$out/belief.txt.log"
+grep -Eq "held out, per hidden piece: log-loss [0-9.]+ nats learned, [0-9.]+ uniform" "$out/belief.txt.log" ||
+  { cat "$out/belief.txt.log"; fail "no held-out figures"; }
+"$arbor" match --game stratego --black "ismcts:playouts=40,belief=$out/belief.txt" --white pimc:40 --games 2 \
+  --setups guarded > /dev/null || fail "a searcher could not deal by the learned belief"
+if "$arbor" belief-train --db "$db" --out "$out/b2.txt" --holdout 4 2> "$out/b2.err"; then
+  fail "held out every game"
+fi
+grep -q "not more than --holdout 4" "$out/b2.err" || { cat "$out/b2.err"; fail "no clear error"; }
 "$arbor" train --game stratego --db "$db" --steps 10 --batch 16 > "$out/train.txt"
 grep -q "train: generation 0 -> 1" "$out/train.txt" || { cat "$out/train.txt"; fail "no generation 1"; }
 model=$out/stratego-models/gen-0001.arbnn

@@ -137,33 +137,6 @@ int ConductTracker::conduct_class(const PieceConduct& c, int ply) {
   return ((moves * 4 + advance) * 2 + (c.approached ? 1 : 0)) * 2 + (c.retreated ? 1 : 0);
 }
 
-int rank_index(Rank r) {
-  switch (r) {
-    case kMarshal:
-      return 0;
-    case kGeneral:
-      return 1;
-    case kMiner:
-      return 2;
-    case kScout:
-      return 3;
-    case kSpy:
-      return 4;
-    case kBomb:
-      return 5;
-    case kFlag:
-      return 6;
-    default:
-      return -1;
-  }
-}
-
-Rank rank_of_index(int i) {
-  static constexpr std::array<Rank, RankDealer::kRanks> kRanksInOrder = {
-      kMarshal, kGeneral, kMiner, kScout, kSpy, kBomb, kFlag};
-  return kRanksInOrder[static_cast<std::size_t>(i)];
-}
-
 int RankDealer::index_of(const std::array<int, kRanks>& m) const {
   int index = 0;
   for (int r = 0; r < kRanks; ++r)

@@ -82,11 +82,6 @@ class ConductTracker {
   std::array<int, kCells> start_row_{};
 };
 
-// The seven ranks as the belief counts them (Marshal, General, Miner,
-// Scout, Spy, Bomb, Flag) and back.
-int rank_index(Rank r);
-Rank rank_of_index(int i);
-
 // Exact draws of the unknown enemy ranks in proportion to the product of
 // per-piece weights, over the assignments the counts of ranks not yet seen
 // allow: a sum over the multisets of ranks left (at most 192), so a draw

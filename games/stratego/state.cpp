@@ -493,11 +493,7 @@ State State::deal(const Observation& obs, Rng& rng, Setups prior,
   return s;
 }
 
-namespace {
-
-// A rank's plane within a group of seven: Marshal, General, Miner, Scout,
-// Spy, Bomb, Flag.
-int rank_plane(Rank r) {
+int rank_index(Rank r) {
   switch (r) {
     case kMarshal:
       return 0;
@@ -511,12 +507,18 @@ int rank_plane(Rank r) {
       return 4;
     case kBomb:
       return 5;
-    default:
+    case kFlag:
       return 6;
+    default:
+      return -1;
   }
 }
 
-}  // namespace
+Rank rank_of_index(int i) {
+  static constexpr std::array<Rank, 7> kRanksInOrder = {kMarshal, kGeneral, kMiner, kScout,
+                                                        kSpy,     kBomb,    kFlag};
+  return kRanksInOrder[static_cast<std::size_t>(i)];
+}
 
 // Everything comes from the mover's observation, never from the true
 // state, so a net sees exactly what the player sees.
@@ -534,23 +536,23 @@ void State::encode(std::span<float> planes) const {
   // The enemy's ranks not yet seen: the army less those lost and those
   // revealed on the board.
   std::array<int, 7> army{};
-  for (Rank r : kArmy) ++army[static_cast<std::size_t>(rank_plane(r))];
+  for (Rank r : kArmy) ++army[static_cast<std::size_t>(rank_index(r))];
   std::array<int, 7> hidden = army;
   for (int r = 0; r < 13; ++r)
     if (const int lost = o.captured[static_cast<std::size_t>(them)][static_cast<std::size_t>(r)];
         lost > 0)
-      hidden[static_cast<std::size_t>(rank_plane(static_cast<Rank>(r)))] -= lost;
+      hidden[static_cast<std::size_t>(rank_index(static_cast<Rank>(r)))] -= lost;
   for (int c = 0; c < kCells; ++c) {
     const Piece& p = o.cells[static_cast<std::size_t>(c)];
     if (is_lake(c)) set(29, c);
     if (p.owner < 0) continue;
     if (p.owner == me) {
-      set(rank_plane(p.rank), c);
+      set(rank_index(p.rank), c);
       if (p.revealed) set(16, c);
       if (p.moved) set(17, c);
     } else if (p.rank != kNoRank) {
-      set(7 + rank_plane(p.rank), c);
-      --hidden[static_cast<std::size_t>(rank_plane(p.rank))];
+      set(7 + rank_index(p.rank), c);
+      --hidden[static_cast<std::size_t>(rank_index(p.rank))];
     } else {
       set(p.moved ? 14 : 15, c);
     }

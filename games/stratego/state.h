@@ -54,6 +54,11 @@ struct Piece {
   bool operator==(const Piece&) const = default;
 };
 
+// The seven ranks in the order of the planes and the beliefs (Marshal,
+// General, Miner, Scout, Spy, Bomb, Flag; -1 for no rank), and back.
+int rank_index(Rank r);
+Rank rank_of_index(int i);
+
 // Who survives an attack: +1 the attacker, -1 the defender, 0 neither
 // (taking the Flag counts as the attacker's).
 int combat(Rank attacker, Rank defender);

@@ -476,37 +476,29 @@ TEST_P(StoreTest, EightWriterProcessesAndATrainerAtOnce) {
 TEST_P(StoreTest, ANewerOrDamagedSchemaIsRefusedAndNothingIsLost) {
   const std::string path = fresh();
   open_store(path)->add_game(synthetic_game(1, "w"));
-  raw_exec(path, "UPDATE meta SET value = '99' WHERE key = 'schema_version'");
-  for (const bool read_only : {false, true}) {
-    try {
-      if (read_only) {
-        open_store_read_only(path);
-      } else {
-        open_store(path, false);
+  // Opened for writing and read-only, the store is refused with `want`.
+  const auto expect_refused = [&](const std::string& want_writing,
+                                  const std::string& want_reading) {
+    for (const bool read_only : {false, true}) {
+      try {
+        if (read_only) {
+          open_store_read_only(path);
+        } else {
+          open_store(path, false);
+        }
+        ADD_FAILURE() << "opened a store it should refuse (" << want_writing << ")";
+      } catch (const StoreError& e) {
+        const std::string& want = read_only ? want_reading : want_writing;
+        EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
       }
-      ADD_FAILURE() << "opened a store of schema 99";
-    } catch (const StoreError& e) {
-      const std::string want = read_only ? "schema version 99 is not this build's"
-                                         : "schema version 99 is newer than this build knows";
-      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
     }
-  }
+  };
+  raw_exec(path, "UPDATE meta SET value = '99' WHERE key = 'schema_version'");
+  expect_refused("schema version 99 is newer than this build knows",
+                 "schema version 99 is not this build's");
   // A damaged version text (a store file written over): a clear error.
   raw_exec(path, "UPDATE meta SET value = '7x' WHERE key = 'schema_version'");
-  for (const bool read_only : {false, true}) {
-    try {
-      if (read_only) {
-        open_store_read_only(path);
-      } else {
-        open_store(path, false);
-      }
-      ADD_FAILURE() << "opened a store of schema '7x'";
-    } catch (const StoreError& e) {
-      EXPECT_NE(std::string(e.what()).find("schema version '7x' is not a number"),
-                std::string::npos)
-          << e.what();
-    }
-  }
+  expect_refused("schema version '7x' is not a number", "schema version '7x' is not a number");
   raw_exec(path, "UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +
                      "' WHERE key = 'schema_version'");
   EXPECT_EQ(open_store(path, false)->game_count(), 1);

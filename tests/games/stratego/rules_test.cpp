@@ -541,6 +541,21 @@ TEST(StrategoBelief, PiecesThatCouldStepAndStayedStillLookFixed) {
   EXPECT_DOUBLE_EQ(belief.weights()[b6], 1.0);
 }
 
+// The belief's marginals are `exact` (every rank, the impossible ones at
+// 0), and its draws follow them.
+void expect_belief_is(const ConductBelief& belief, const Observation& o, const Marginals& exact,
+                      std::uint64_t seed) {
+  const auto marginals = belief.marginals();
+  for (const auto& [cell, m] : exact)
+    for (int r = 0; r < RankDealer::kRanks; ++r) {
+      const auto it = m.find(rank_of_index(r));
+      EXPECT_NEAR(marginals[static_cast<std::size_t>(cell)][static_cast<std::size_t>(r)],
+                  it == m.end() ? 0.0 : it->second, 1e-12)
+          << "cell " << cell << " rank " << r;
+    }
+  expect_deals_follow(o, exact, seed, [&](Rng& rng) { return belief.deal(o, rng); });
+}
+
 // The conduct belief with every likelihood 1 is the exact deal: its
 // marginals are the enumeration's, and its draws follow them.
 TEST(StrategoConductBelief, AFlatTableDealsAsTheExactDeal) {
@@ -548,16 +563,7 @@ TEST(StrategoConductBelief, AFlatTableDealsAsTheExactDeal) {
   for (const auto prior : {State::Setups::kUniform, State::Setups::kGuarded}) {
     ConductBelief belief;
     belief.observe(o, prior);
-    const auto exact = exact_marginals(o, prior);
-    const auto marginals = belief.marginals();
-    for (const auto& [cell, m] : exact)
-      for (int r = 0; r < RankDealer::kRanks; ++r) {
-        const auto it = m.find(rank_of_index(r));
-        EXPECT_NEAR(marginals[static_cast<std::size_t>(cell)][static_cast<std::size_t>(r)],
-                    it == m.end() ? 0.0 : it->second, 1e-12)
-            << "cell " << cell << " rank " << r;
-      }
-    expect_deals_follow(o, exact, 80, [&](Rng& rng) { return belief.deal(o, rng); });
+    expect_belief_is(belief, o, exact_marginals(o, prior), 80);
   }
 }
 
@@ -595,15 +601,7 @@ TEST(StrategoConductBelief, EachPieceWeighsByTheLikelihoodOfItsConduct) {
     return table[static_cast<std::size_t>(k)]
                 [static_cast<std::size_t>(rank_index(static_cast<Rank>(rank)))];
   };
-  const auto exact = exact_marginals(o, State::Setups::kGuarded, nullptr, weight);
-  const auto marginals = belief.marginals();
-  for (const auto& [cell, m] : exact)
-    for (const auto& [rank, p] : m)
-      EXPECT_NEAR(marginals[static_cast<std::size_t>(cell)]
-                           [static_cast<std::size_t>(rank_index(static_cast<Rank>(rank)))],
-                  p, 1e-12)
-          << "cell " << cell << " rank " << rank;
-  expect_deals_follow(o, exact, 81, [&](Rng& r) { return belief.deal(o, r); });
+  expect_belief_is(belief, o, exact_marginals(o, State::Setups::kGuarded, nullptr, weight), 81);
 }
 
 // What the tracker carries: steps, the farthest advance, contact, retreat,

@@ -1,6 +1,8 @@
 // `arbor belief-train`: the Stratego conduct belief (games/stratego/belief.h)
 // learned from a store's games, each replayed from the armies its seed
 // dealt; the newest games held out to measure it against the uniform deal.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>

@@ -144,6 +144,13 @@ int RankDealer::index_of(const std::array<int, kRanks>& m) const {
   return index;
 }
 
+void RankDealer::unpack(int index, std::array<int, kRanks>& m) const {
+  for (int r = kRanks - 1; r >= 0; --r) {
+    m[static_cast<std::size_t>(r)] = index / stride_[static_cast<std::size_t>(r)];
+    index %= stride_[static_cast<std::size_t>(r)];
+  }
+}
+
 bool RankDealer::prepare(const FixedVector<int, 8>& cells, const std::array<int, kRanks>& left,
                          const std::array<Weights, 8>& w) {
   cells_ = cells;
@@ -161,11 +168,7 @@ bool RankDealer::prepare(const FixedVector<int, 8>& cells, const std::array<int,
   std::array<int, kRanks> m{};
   for (int i = n - 1; i >= 0; --i) {
     for (int index = 0; index < states_; ++index) {
-      int rest = index;
-      for (int r = kRanks - 1; r >= 0; --r) {
-        m[static_cast<std::size_t>(r)] = rest / stride_[static_cast<std::size_t>(r)];
-        rest %= stride_[static_cast<std::size_t>(r)];
-      }
+      unpack(index, m);
       double sum = 0;
       for (int r = 0; r < kRanks; ++r)
         if (m[static_cast<std::size_t>(r)] > 0)
@@ -211,17 +214,11 @@ RankDealer::Weights RankDealer::marginal(int piece) const {
   std::vector<double> mass(static_cast<std::size_t>(states_), 0.0), next(mass.size());
   mass[static_cast<std::size_t>(index_of(left_))] = 1;
   std::array<int, kRanks> m{};
-  const auto unpack = [&](int index) {
-    for (int r = kRanks - 1; r >= 0; --r) {
-      m[static_cast<std::size_t>(r)] = index / stride_[static_cast<std::size_t>(r)];
-      index %= stride_[static_cast<std::size_t>(r)];
-    }
-  };
   for (int i = 0; i < piece; ++i) {
     std::fill(next.begin(), next.end(), 0.0);
     for (int index = 0; index < states_; ++index) {
       if (mass[static_cast<std::size_t>(index)] == 0) continue;
-      unpack(index);
+      unpack(index, m);
       for (int r = 0; r < kRanks; ++r)
         if (m[static_cast<std::size_t>(r)] > 0)
           next[static_cast<std::size_t>(index - stride_[static_cast<std::size_t>(r)])] +=
@@ -235,7 +232,7 @@ RankDealer::Weights RankDealer::marginal(int piece) const {
   const auto p = static_cast<std::size_t>(piece);
   for (int index = 0; index < states_; ++index) {
     if (mass[static_cast<std::size_t>(index)] == 0) continue;
-    unpack(index);
+    unpack(index, m);
     for (int r = 0; r < kRanks; ++r) {
       const auto rr = static_cast<std::size_t>(r);
       if (m[rr] == 0) continue;
@@ -265,7 +262,6 @@ void ConductBelief::observe(const Observation& obs, State::Setups prior) {
   }
   FixedVector<int, 8> cells;
   std::array<RankDealer::Weights, 8> w{};
-  const int back = enemy == 0 ? 0 : kSize - 1, front = enemy == 0 ? 1 : kSize - 2;
   for (int c = 0; c < kCells; ++c) {
     const Piece& p = obs.cells[static_cast<std::size_t>(c)];
     if (p.owner != enemy) continue;
@@ -276,9 +272,7 @@ void ConductBelief::observe(const Observation& obs, State::Setups prior) {
     RankDealer::Weights& x = w[cells.size()];
     x = table_[static_cast<std::size_t>(ConductTracker::conduct_class(tracker_.at(c), obs.ply))];
     if (p.moved) x[5] = x[6] = 0;  // neither Bomb nor Flag
-    const bool flag_square =
-        c / kSize == back && (obs.setup_cells >> (front * kSize + c % kSize) & 1) && !p.moved;
-    if (prior == State::Setups::kGuarded && !flag_square) x[6] = 0;
+    if (prior == State::Setups::kGuarded && !State::guarded_flag_square(obs, c)) x[6] = 0;
     cells.push_back(c);
   }
   uniform_ = !dealer_.prepare(cells, left, w);

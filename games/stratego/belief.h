@@ -103,6 +103,7 @@ class RankDealer {
 
  private:
   int index_of(const std::array<int, kRanks>& m) const;
+  void unpack(int index, std::array<int, kRanks>& m) const;  // index_of's inverse
   FixedVector<int, 8> cells_;
   std::array<int, kRanks> left_{}, stride_{};
   std::array<Weights, 8> w_{};

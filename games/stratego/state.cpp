@@ -415,6 +415,12 @@ State State::with_hidden_ranks(const Observation& obs, const std::array<Rank, kC
   return s;
 }
 
+bool State::guarded_flag_square(const Observation& obs, int cell) {
+  const int enemy = 1 - obs.player;
+  const int back = enemy == 0 ? 0 : kSize - 1, front = enemy == 0 ? 1 : kSize - 2;
+  return cell / kSize == back && (obs.setup_cells >> (front * kSize + cell % kSize) & 1);
+}
+
 State State::deal(const Observation& obs, Rng& rng, Setups prior,
                   const std::array<double, kCells>* fixed_weight) {
   State s = of_observation(obs);
@@ -461,10 +467,8 @@ State State::deal(const Observation& obs, Rng& rng, Setups prior,
   FixedVector<int, 8> flag_squares;
   const bool flag_hidden = std::find(fixed.begin(), fixed.end(), kFlag) != fixed.end();
   if (prior == Setups::kGuarded && flag_hidden) {
-    const int back = enemy == 0 ? 0 : kSize - 1, front = enemy == 0 ? 1 : kSize - 2;
     for (int c : unmoved)
-      if (c / kSize == back && (obs.setup_cells >> (front * kSize + c % kSize) & 1))
-        flag_squares.push_back(c);
+      if (guarded_flag_square(obs, c)) flag_squares.push_back(c);
   }
   if (fixed_weight == nullptr) {
     if (!flag_squares.empty()) place(kFlag, flag_squares);

@@ -147,6 +147,9 @@ class State {
   // the prior's), for a belief that some pieces are likelier to be fixed.
   static State deal(const Observation& obs, Rng& rng, Setups prior = Setups::kUniform,
                     const std::array<double, kCells>* fixed_weight = nullptr);
+  // Whether a guarded setup can have put the enemy's Flag on `cell` (of the
+  // observer's enemy): its back row, with a piece in front at the start.
+  static bool guarded_flag_square(const Observation& obs, int cell);
 
   // The state of the observation with each unknown enemy piece given the
   // rank `ranks` holds for its square (a belief's deal; the caller keeps

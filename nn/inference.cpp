@@ -1,17 +1,13 @@
 #include "nn/inference.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
 #include "core/check.h"
+#include "nn/gemm.h"
 
 namespace arbor::nn {
 namespace {
-
-using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using Map = Eigen::Map<RowMatrix>;
-using ConstMap = Eigen::Map<const RowMatrix>;
 
 // Per output channel: the scale gamma / sqrt(var + eps) and shift
 // beta - mean * scale that fold an inference-mode BatchNorm into the layer
@@ -115,8 +111,8 @@ void InferenceNet::add_pooled(const Buffer<float>& map, int n) {
       }
     for (int ch = 0; ch < c; ++ch) mean[ch] /= static_cast<float>(area);
   }
-  Map(pool_bias_.data(), n, c).noalias() =
-      ConstMap(pooled_.data(), n, 2 * c) * ConstMap(map.data(), c, 2 * c).transpose();
+  set_product<float>({pool_bias_.data(), n, c}, {pooled_.data(), n, 2 * c},
+                     ConstMatrix<float>{map.data(), c, 2 * c}.t());
   for (int s = 0; s < n; ++s) {
     const float* bias = pool_bias_.data() + static_cast<std::size_t>(s) * c;
     float* x = b_.data() + static_cast<std::size_t>(s) * area * c;
@@ -142,10 +138,10 @@ void InferenceNet::run(const float* inputs, int n, float* logits, float* values)
     convs_[k + 1].conv.forward(b_.data(), n, a_.data(),
                                {convs_[k + 1].bias.data(), a_.data(), true});
   }
-  ConstMap trunk(a_.data(), rows, c);
+  const ConstMatrix<float> trunk{a_.data(), rows, c};
   auto head = [&](const Head& hd, int out, Buffer<float>& dst) {
-    Map y(dst.data(), rows, out);
-    y.noalias() = trunk * ConstMap(hd.weight.data(), out, c).transpose();
+    set_product<float>({dst.data(), rows, out}, trunk,
+                       ConstMatrix<float>{hd.weight.data(), out, c}.t());
     for (int r = 0; r < rows; ++r)
       for (int k = 0; k < out; ++k) {
         float& v = dst[static_cast<std::size_t>(r) * out + k];
@@ -155,15 +151,13 @@ void InferenceNet::run(const float* inputs, int n, float* logits, float* values)
   const int pc = config_.policy_channels, vc = config_.value_channels;
   const int na = config_.num_actions, hidden = config_.value_hidden;
   head(policy_conv_, pc, pr_);
-  Map out(logits, n, na);
-  out.noalias() =
-      ConstMap(pr_.data(), n, pc * area) * ConstMap(policy_fc_w_.data(), na, pc * area).transpose();
+  set_product<float>({logits, n, na}, {pr_.data(), n, pc * area},
+                     ConstMatrix<float>{policy_fc_w_.data(), na, pc * area}.t());
   for (int s = 0; s < n; ++s)
     for (int a = 0; a < na; ++a) logits[static_cast<std::size_t>(s) * na + a] += policy_fc_b_[a];
   head(value_conv_, vc, vr_);
-  Map h(vh_.data(), n, hidden);
-  h.noalias() = ConstMap(vr_.data(), n, vc * area) *
-                ConstMap(value_fc1_w_.data(), hidden, vc * area).transpose();
+  set_product<float>({vh_.data(), n, hidden}, {vr_.data(), n, vc * area},
+                     ConstMatrix<float>{value_fc1_w_.data(), hidden, vc * area}.t());
   for (int s = 0; s < n; ++s) {
     float sum = value_fc2_b_;
     for (int k = 0; k < hidden; ++k) {

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "nn/gemm.h"
 
 namespace arbor::nn {
 namespace mlp_detail {
@@ -95,13 +96,12 @@ void Mlp<T>::forward(std::span<const T> x, int n, std::span<T> y) {
   const Buffer<T>* in = &x_;
   for (Layer& layer : layers_) {
     layer.y.resize(static_cast<std::size_t>(n) * layer.out);
-    mlp_detail::ConstMap<T> w(tensors_[static_cast<std::size_t>(layer.weight)].value.data(),
-                              layer.out, layer.in);
+    const ConstMatrix<T> w{tensors_[static_cast<std::size_t>(layer.weight)].value.data(), layer.out,
+                           layer.in};
     const Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>> b(
         tensors_[static_cast<std::size_t>(layer.bias)].value.data(), layer.out);
-    mlp_detail::Map<T> out(layer.y.data(), n, layer.out);
-    out.noalias() = mlp_detail::ConstMap<T>(in->data(), n, layer.in) * w.transpose();
-    out.rowwise() += b;
+    set_product<T>({layer.y.data(), n, layer.out}, {in->data(), n, layer.in}, w.t());
+    mlp_detail::Map<T>(layer.y.data(), n, layer.out).rowwise() += b;
     mlp_detail::activate(layer.activation, layer.y.data(), layer.y.size());
     in = &layer.y;
   }
@@ -142,14 +142,13 @@ void Mlp<T>::backward(std::span<const T> dy, std::span<T> dx) {
     const Buffer<T>& in = l == 0 ? x_ : layers_[l - 1].y;
     Tensor<T>& w = tensors_[static_cast<std::size_t>(layer.weight)];
     Tensor<T>& b = tensors_[static_cast<std::size_t>(layer.bias)];
-    mlp_detail::ConstMap<T> d(delta_.data(), n_, layer.out);
-    mlp_detail::Map<T>(w.grad.data(), layer.out, layer.in).noalias() +=
-        d.transpose() * mlp_detail::ConstMap<T>(in.data(), n_, layer.in);
-    Eigen::Map<Eigen::Matrix<T, 1, Eigen::Dynamic>>(b.grad.data(), layer.out) += d.colwise().sum();
+    const ConstMatrix<T> d{delta_.data(), n_, layer.out};
+    add_product<T>({w.grad.data(), layer.out, layer.in}, d.t(), {in.data(), n_, layer.in});
+    Eigen::Map<Eigen::Matrix<T, 1, Eigen::Dynamic>>(b.grad.data(), layer.out) +=
+        mlp_detail::ConstMap<T>(delta_.data(), n_, layer.out).colwise().sum();
     if (l == 0 && dx.empty()) break;
     next_delta_.resize(static_cast<std::size_t>(n_) * layer.in);
-    mlp_detail::Map<T>(next_delta_.data(), n_, layer.in).noalias() =
-        d * mlp_detail::ConstMap<T>(w.value.data(), layer.out, layer.in);
+    set_product<T>({next_delta_.data(), n_, layer.in}, d, {w.value.data(), layer.out, layer.in});
     std::swap(delta_, next_delta_);
   }
   if (!dx.empty()) {
@@ -173,18 +172,18 @@ void Mlp<T>::jvp(std::span<const T> direction, std::span<T> dy) {
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     const Layer& layer = layers_[l];
     const Buffer<T>& in = l == 0 ? x_ : layers_[l - 1].y;
-    mlp_detail::ConstMap<T> w(tensors_[static_cast<std::size_t>(layer.weight)].value.data(),
-                              layer.out, layer.in);
-    mlp_detail::ConstMap<T> dw(direction.data() + starts[static_cast<std::size_t>(layer.weight)],
-                               layer.out, layer.in);
+    const ConstMatrix<T> w{tensors_[static_cast<std::size_t>(layer.weight)].value.data(), layer.out,
+                           layer.in};
+    const ConstMatrix<T> dw{direction.data() + starts[static_cast<std::size_t>(layer.weight)],
+                            layer.out, layer.in};
     const Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>> db(
         direction.data() + starts[static_cast<std::size_t>(layer.bias)], layer.out);
     next_tangent_.resize(static_cast<std::size_t>(n_) * layer.out);
-    mlp_detail::Map<T> dz(next_tangent_.data(), n_, layer.out);
+    const Matrix<T> dz{next_tangent_.data(), n_, layer.out};
     // z = in W^T + b, so dz = d(in) W^T + in dW^T + db.
-    dz.noalias() = mlp_detail::ConstMap<T>(tangent_.data(), n_, layer.in) * w.transpose();
-    dz.noalias() += mlp_detail::ConstMap<T>(in.data(), n_, layer.in) * dw.transpose();
-    dz.rowwise() += db;
+    set_product<T>(dz, {tangent_.data(), n_, layer.in}, w.t());
+    add_product<T>(dz, {in.data(), n_, layer.in}, dw.t());
+    mlp_detail::Map<T>(next_tangent_.data(), n_, layer.out).rowwise() += db;
     mlp_detail::activate_backward(layer.activation, next_tangent_.data(), layer.y.data(),
                                   next_tangent_.size());
     std::swap(tangent_, next_tangent_);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "nn/gemm.h"
 
 namespace arbor::nn {
 namespace {
@@ -326,9 +327,8 @@ void PolicyValueNet<T>::pool_forward(Block& b, int n) {
   }
   // bias [n][c] = pooled [n][2c] * W^T, added to every point of its sample.
   dbias_.resize(static_cast<std::size_t>(n) * c);
-  Map<T>(dbias_.data(), n, c).noalias() =
-      ConstMap<T>(b.pooled.data(), n, 2 * c) *
-      ConstMap<T>(tensors_[b.gpool].value.data(), c, 2 * c).transpose();
+  set_product<T>({dbias_.data(), n, c}, {b.pooled.data(), n, 2 * c},
+                 ConstMatrix<T>{tensors_[b.gpool].value.data(), c, 2 * c}.t());
   b.pooled_in.resize(b.r1.size());
   for (int s = 0; s < n; ++s)
     for (int q = 0; q < area; ++q)
@@ -347,12 +347,10 @@ void PolicyValueNet<T>::pool_backward(Block& b, Buffer<T>& d, int n) {
       for (int ch = 0; ch < c; ++ch)
         dbias_[static_cast<std::size_t>(s) * c + ch] +=
             d[(static_cast<std::size_t>(s) * area + q) * c + ch];
-  ConstMap<T> dbias(dbias_.data(), n, c);
-  Map<T>(tensors_[b.gpool].grad.data(), c, 2 * c).noalias() +=
-      dbias.transpose() * ConstMap<T>(b.pooled.data(), n, 2 * c);
+  const ConstMatrix<T> dbias{dbias_.data(), n, c};
+  add_product<T>({tensors_[b.gpool].grad.data(), c, 2 * c}, dbias.t(), {b.pooled.data(), n, 2 * c});
   dpooled_.resize(static_cast<std::size_t>(n) * 2 * c);
-  Map<T>(dpooled_.data(), n, 2 * c).noalias() =
-      dbias * ConstMap<T>(tensors_[b.gpool].value.data(), c, 2 * c);
+  set_product<T>({dpooled_.data(), n, 2 * c}, dbias, {tensors_[b.gpool].value.data(), c, 2 * c});
   for (int s = 0; s < n; ++s) {
     const T* dmean = dpooled_.data() + static_cast<std::size_t>(s) * 2 * c;
     const T* dmax = dmean + c;
@@ -408,31 +406,29 @@ void PolicyValueNet<T>::forward(std::span<const T> inputs, int n, std::span<T> l
     relu_in_place(b.out);
     x = &b.out;
   }
-  ConstMap<T> trunk(x->data(), rows, c);
+  const ConstMatrix<T> trunk{x->data(), rows, c};
 
   const int pc = config_.policy_channels, vc = config_.value_channels, na = config_.num_actions;
   pc_.resize(static_cast<std::size_t>(rows) * pc);
-  Map<T>(pc_.data(), rows, pc).noalias() =
-      trunk * ConstMap<T>(tensors_[policy_conv_].value.data(), pc, c).transpose();
+  set_product<T>({pc_.data(), rows, pc}, trunk,
+                 ConstMatrix<T>{tensors_[policy_conv_].value.data(), pc, c}.t());
   norm_forward(policy_bn_, pc_, rows, pc, pr_, training);
   relu_in_place(pr_);
-  Map<T> out_logits(logits.data(), n, na);
-  out_logits.noalias() =
-      ConstMap<T>(pr_.data(), n, pc * area) *
-      ConstMap<T>(tensors_[policy_fc_w_].value.data(), na, pc * area).transpose();
-  out_logits.rowwise() += RowVector<T>(tensors_[policy_fc_b_].value.data(), na);
+  set_product<T>({logits.data(), n, na}, {pr_.data(), n, pc * area},
+                 ConstMatrix<T>{tensors_[policy_fc_w_].value.data(), na, pc * area}.t());
+  Map<T>(logits.data(), n, na).rowwise() += RowVector<T>(tensors_[policy_fc_b_].value.data(), na);
 
   const int hidden = config_.value_hidden;
   vc_.resize(static_cast<std::size_t>(rows) * vc);
-  Map<T>(vc_.data(), rows, vc).noalias() =
-      trunk * ConstMap<T>(tensors_[value_conv_].value.data(), vc, c).transpose();
+  set_product<T>({vc_.data(), rows, vc}, trunk,
+                 ConstMatrix<T>{tensors_[value_conv_].value.data(), vc, c}.t());
   norm_forward(value_bn_, vc_, rows, vc, vr_, training);
   relu_in_place(vr_);
   vh_.resize(static_cast<std::size_t>(n) * hidden);
-  Map<T> h(vh_.data(), n, hidden);
-  h.noalias() = ConstMap<T>(vr_.data(), n, vc * area) *
-                ConstMap<T>(tensors_[value_fc1_w_].value.data(), hidden, vc * area).transpose();
-  h.rowwise() += RowVector<T>(tensors_[value_fc1_b_].value.data(), hidden);
+  set_product<T>({vh_.data(), n, hidden}, {vr_.data(), n, vc * area},
+                 ConstMatrix<T>{tensors_[value_fc1_w_].value.data(), hidden, vc * area}.t());
+  Map<T>(vh_.data(), n, hidden).rowwise() +=
+      RowVector<T>(tensors_[value_fc1_b_].value.data(), hidden);
   relu_in_place(vh_);
   v_.resize(static_cast<std::size_t>(n));
   const T* w2 = tensors_[value_fc2_w_].value.data();
@@ -444,8 +440,8 @@ void PolicyValueNet<T>::forward(std::span<const T> inputs, int n, std::span<T> l
   }
   if (!aux_ran_) return;
   own_.resize(static_cast<std::size_t>(rows));
-  Map<T>(own_.data(), rows, 1).noalias() =
-      trunk * ConstMap<T>(tensors_[ownership_w_].value.data(), 1, c).transpose();
+  set_product<T>({own_.data(), rows, 1}, trunk,
+                 ConstMatrix<T>{tensors_[ownership_w_].value.data(), 1, c}.t());
   const T own_bias = tensors_[ownership_b_].value[0];
   for (int r = 0; r < rows; ++r) {
     own_[r] = std::tanh(own_[r] + own_bias);
@@ -474,10 +470,10 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
     ARBOR_CHECK_EQ(daux.score.size(), static_cast<std::size_t>(n));
   }
   const Buffer<T>& trunk_out = blocks_.empty() ? a0_ : blocks_.back().out;
-  ConstMap<T> trunk(trunk_out.data(), rows, c);
+  const ConstMatrix<T> trunk{trunk_out.data(), rows, c};
   Buffer<T>& dtrunk = dtrunk_;
   dtrunk.resize(static_cast<std::size_t>(rows) * c);
-  Map<T> dtrunk_m(dtrunk.data(), rows, c);
+  const Matrix<T> dtrunk_m{dtrunk.data(), rows, c};
 
   // Value head.
   {
@@ -509,35 +505,37 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
       }
     }
     relu_backward(dh, vh_);
-    ConstMap<T> dh_m(dh.data(), n, hidden);
-    Map<T>(tensors_[value_fc1_w_].grad.data(), hidden, vc * area).noalias() +=
-        dh_m.transpose() * ConstMap<T>(vr_.data(), n, vc * area);
-    RowVector<T>(tensors_[value_fc1_b_].grad.data(), hidden) += dh_m.colwise().sum();
+    const ConstMatrix<T> dh_m{dh.data(), n, hidden};
+    add_product<T>({tensors_[value_fc1_w_].grad.data(), hidden, vc * area}, dh_m.t(),
+                   {vr_.data(), n, vc * area});
+    RowVector<T>(tensors_[value_fc1_b_].grad.data(), hidden) +=
+        ConstMap<T>(dh.data(), n, hidden).colwise().sum();
     Buffer<T>& dvr = dvr_;
     dvr.resize(vr_.size());
-    Map<T>(dvr.data(), n, vc * area).noalias() =
-        dh_m * ConstMap<T>(tensors_[value_fc1_w_].value.data(), hidden, vc * area);
+    set_product<T>({dvr.data(), n, vc * area}, dh_m,
+                   {tensors_[value_fc1_w_].value.data(), hidden, vc * area});
     relu_backward(dvr, vr_);
     norm_backward(value_bn_, dvr, rows, vc);
-    ConstMap<T> dvc(dvr.data(), rows, vc);
-    Map<T>(tensors_[value_conv_].grad.data(), vc, c).noalias() += dvc.transpose() * trunk;
-    dtrunk_m.noalias() = dvc * ConstMap<T>(tensors_[value_conv_].value.data(), vc, c);
+    const ConstMatrix<T> dvc{dvr.data(), rows, vc};
+    add_product<T>({tensors_[value_conv_].grad.data(), vc, c}, dvc.t(), trunk);
+    set_product<T>(dtrunk_m, dvc, {tensors_[value_conv_].value.data(), vc, c});
   }
   // Policy head.
   {
-    ConstMap<T> dl(dlogits.data(), n, na);
-    Map<T>(tensors_[policy_fc_w_].grad.data(), na, pc * area).noalias() +=
-        dl.transpose() * ConstMap<T>(pr_.data(), n, pc * area);
-    RowVector<T>(tensors_[policy_fc_b_].grad.data(), na) += dl.colwise().sum();
+    const ConstMatrix<T> dl{dlogits.data(), n, na};
+    add_product<T>({tensors_[policy_fc_w_].grad.data(), na, pc * area}, dl.t(),
+                   {pr_.data(), n, pc * area});
+    RowVector<T>(tensors_[policy_fc_b_].grad.data(), na) +=
+        ConstMap<T>(dlogits.data(), n, na).colwise().sum();
     Buffer<T>& dpr = dpr_;
     dpr.resize(pr_.size());
-    Map<T>(dpr.data(), n, pc * area).noalias() =
-        dl * ConstMap<T>(tensors_[policy_fc_w_].value.data(), na, pc * area);
+    set_product<T>({dpr.data(), n, pc * area}, dl,
+                   {tensors_[policy_fc_w_].value.data(), na, pc * area});
     relu_backward(dpr, pr_);
     norm_backward(policy_bn_, dpr, rows, pc);
-    ConstMap<T> dpc(dpr.data(), rows, pc);
-    Map<T>(tensors_[policy_conv_].grad.data(), pc, c).noalias() += dpc.transpose() * trunk;
-    dtrunk_m.noalias() += dpc * ConstMap<T>(tensors_[policy_conv_].value.data(), pc, c);
+    const ConstMatrix<T> dpc{dpr.data(), rows, pc};
+    add_product<T>({tensors_[policy_conv_].grad.data(), pc, c}, dpc.t(), trunk);
+    add_product<T>(dtrunk_m, dpc, {tensors_[policy_conv_].value.data(), pc, c});
   }
   if (aux) {
     Buffer<T>& down = down_;
@@ -546,9 +544,9 @@ void PolicyValueNet<T>::backward(std::span<const T> dlogits, std::span<const T> 
       down[r] = daux.ownership[r] * (T(1) - own_[r] * own_[r]);
       tensors_[ownership_b_].grad[0] += down[r];
     }
-    ConstMap<T> dom(down.data(), rows, 1);
-    Map<T>(tensors_[ownership_w_].grad.data(), 1, c).noalias() += dom.transpose() * trunk;
-    dtrunk_m.noalias() += dom * ConstMap<T>(tensors_[ownership_w_].value.data(), 1, c);
+    const ConstMatrix<T> dom{down.data(), rows, 1};
+    add_product<T>({tensors_[ownership_w_].grad.data(), 1, c}, dom.t(), trunk);
+    add_product<T>(dtrunk_m, dom, {tensors_[ownership_w_].value.data(), 1, c});
   }
   // Residual tower, last block first. dtrunk holds the gradient by the
   // current block's output.

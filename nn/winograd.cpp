@@ -1,6 +1,5 @@
 #include "nn/winograd.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,6 +7,7 @@
 #include <utility>
 
 #include "core/check.h"
+#include "nn/gemm.h"
 
 namespace arbor::nn {
 namespace {
@@ -100,13 +100,6 @@ constexpr void static_for(F&& f) {
   [&]<int... I>(std::integer_sequence<int, I...>) { (f(std::integral_constant<int, I>{}), ...); }
   (std::make_integer_sequence<int, N>{});
 }
-
-template <class T>
-using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-template <class T>
-using ConstMap = Eigen::Map<const RowMatrix<T>>;
-template <class T>
-using Map = Eigen::Map<RowMatrix<T>>;
 
 }  // namespace
 
@@ -286,12 +279,10 @@ void Conv3x3<T>::multiply(int tiles) const {
     }
   }
 #endif
-  for (int xi = 0; xi < a2; ++xi) {
-    ConstMap<T> v(sc.v.data() + static_cast<std::size_t>(xi) * tiles * cin_, tiles, cin_);
-    ConstMap<T> u(u_.data() + static_cast<std::size_t>(xi) * cin_ * cout_, cin_, cout_);
-    Map<T> out(sc.m.data() + static_cast<std::size_t>(xi) * tiles * cout_, tiles, cout_);
-    out.noalias() = v * u;
-  }
+  for (int xi = 0; xi < a2; ++xi)
+    set_product<T>({sc.m.data() + static_cast<std::size_t>(xi) * tiles * cout_, tiles, cout_},
+                   {sc.v.data() + static_cast<std::size_t>(xi) * tiles * cin_, tiles, cin_},
+                   {u_.data() + static_cast<std::size_t>(xi) * cin_ * cout_, cin_, cout_});
 }
 
 namespace {
@@ -563,12 +554,12 @@ void Conv3x3<T>::backward_weights(const T* x, const T* dy, int n, T* dw) const {
       }
     });
     // dU[xi] += V[xi]^T dM[xi]
-    for (int xi = 0; xi < a2; ++xi) {
-      ConstMap<T> v(sc.v.data() + static_cast<std::size_t>(xi) * count * cin_, count, cin_);
-      ConstMap<T> dm(sc.m.data() + static_cast<std::size_t>(xi) * count * cout_, count, cout_);
-      Map<T>(du_all.data() + static_cast<std::size_t>(xi) * cin_ * cout_, cin_, cout_).noalias() +=
-          v.transpose() * dm;
-    }
+    for (int xi = 0; xi < a2; ++xi)
+      add_product<T>(
+          {du_all.data() + static_cast<std::size_t>(xi) * cin_ * cout_, cin_, cout_},
+          ConstMatrix<T>{sc.v.data() + static_cast<std::size_t>(xi) * count * cin_, count, cin_}
+              .t(),
+          {sc.m.data() + static_cast<std::size_t>(xi) * count * cout_, count, cout_});
   }
   // dW = G^T dU G.
   const auto plane = static_cast<std::size_t>(cin_) * cout_;

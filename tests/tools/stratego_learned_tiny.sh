@@ -39,6 +39,15 @@ q() { sqlite3 "$zero/stratego.sqlite" "$1"; }
 [[ $(q "SELECT count(*) FROM samples s JOIN games g ON g.id = s.game WHERE g.worker LIKE 'gen1-%'") -gt 10 ]] ||
   fail "too few samples of generation 1"
 grep -q "generation 2 against pimc:ms=5: [0-9.]* of 2" "$out/zero.txt" || { cat "$out/zero.txt"; fail "no evaluation"; }
+# Self-play is gated: generation 1's games are played by whichever of
+# generations 0 and 1 scored more against PIMC (1 on a tie).
+score() { grep -Eo "^generation $1 against pimc:ms=5: [0-9.]+" "$zero/eval.log" | awk '{print $NF}'; }
+s0=$(score 0) s1=$(score 1)
+[[ -n $s0 && -n $s1 ]] || { cat "$zero/eval.log"; fail "generations 0 and 1 not both measured"; }
+expected=1
+awk -v a="$s0" -v b="$s1" 'BEGIN { exit !(a > b) }' && expected=0
+grep -q "generation 1: 2 self-play games with .* (generation $expected)" "$out/zero.txt" ||
+  { cat "$out/zero.txt" "$zero/eval.log"; fail "generation 1 did not play with the better of 0 and 1"; }
 INIT=$model STEPS=2 BATCH=8 bash "$here/tools/stratego_zero" "$zero" 3 2 20 > "$out/zero2.txt"
 [[ $(q "SELECT count(*) FROM games") == 6 && $(q "SELECT max(generation) FROM models") == 3 ]] ||
   { cat "$out/zero2.txt"; fail "the resumed loop did not play generation 2 alone and train 3"; }

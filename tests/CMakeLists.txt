@@ -68,3 +68,8 @@ add_test(NAME Tools.StrategoLadderReadsEveryRung
 set_tests_properties(Tools.StrategoLadderReadsEveryRung PROPERTIES
   ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>"
   PASS_REGULAR_EXPRESSION "b \\(random\\).*70%.*b \\(greedy\\).*70%.*b \\(pimc\\).*70%.*b \\(greedy\\).*for reference.*a \\(oracle\\).*the bound")
+# The scripts that run whole pipelines take tens of seconds under the
+# sanitizers: like the SLOW suites, they start first.
+set_tests_properties(Tools.TournamentResumesPairsPlayedAtOnce Tools.StrengthCheckOnATinyBudget
+  Tools.GomokuStrengthCheckOnATinyBudget Tools.SoakOfTenKillsLeavesAWholeStore
+  Tools.StrategoLearnedRungOnATinyBudget Tools.StrategoLadderReadsEveryRung PROPERTIES COST 1000)

@@ -356,16 +356,20 @@ Observation guarded_study() {
   return s.observation(0);
 }
 
+// Blue with six pieces left (its Scout lost) against five Red ones: the
+// board of the deal and belief tests.
+constexpr const char* kSixBluePieces =
+    "bF b2 . . . bB "
+    ". . b3 . . bM "
+    ". ~ . bG ~ . "
+    ". ~ . . ~ . "
+    "rM . . . rS . "
+    "r2 r3 . . . rF";
+
 TEST(StrategoDeal, SamplesAgreeAndFollowTheExactMarginals) {
   // Blue (the enemy) has six pieces left, one revealed (its General), two
   // moved (so neither Bomb nor Flag), three unmoved; the Scout was lost.
-  State s = State::from_board(
-      "bF b2 . . . bB "
-      ". . b3 . . bM "
-      ". ~ . bG ~ . "
-      ". ~ . . ~ . "
-      "rM . . . rS . "
-      "r2 r3 . . . rF");
+  State s = State::from_board(kSixBluePieces);
   s = [&] {
     State t = s;
     t.apply(move(t, "b1-c1"));
@@ -573,13 +577,7 @@ TEST(StrategoConductBelief, AFlatTableDealsAsTheExactDeal) {
 TEST(StrategoConductBelief, EachPieceWeighsByTheLikelihoodOfItsConduct) {
   // Blue's pieces have done different things: c5 stepped twice forward,
   // f5 once, the rest never moved.
-  State s = State::from_board(
-      "bF b2 . . . bB "
-      ". . b3 . . bM "
-      ". ~ . bG ~ . "
-      ". ~ . . ~ . "
-      "rM . . . rS . "
-      "r2 r3 . . . rF");
+  State s = State::from_board(kSixBluePieces);
   const Observation start = s.observation(0);
   ConductBelief::Table table;
   Rng rng(12);

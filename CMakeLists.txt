@@ -21,6 +21,12 @@ option(ARBOR_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(ARBOR_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# scripts/test turns warnings into errors, so that none lands unseen; a
+# plain build keeps them warnings (another compiler may warn of more).
+option(ARBOR_WERROR "Treat warnings as errors" OFF)
+if(ARBOR_WERROR)
+  add_compile_options(-Werror)
+endif()
 # No fused multiply-add unless the source asks for it: GCC contracts a * b + c
 # into one FMA at -O2 and above only, so the search's floating point (and the
 # trees, games and bench signature built on it) would differ between the

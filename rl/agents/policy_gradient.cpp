@@ -467,14 +467,15 @@ PolicyGradientResult reinforce(const PolicyGradientConfig& c,
       obs = std::move(r.observation);
     }
     out.curve.add_episode(steps, ret, steps - begin);
-    const std::size_t t_max = rewards.size(), first = b.returns.size();
-    b.advantages.resize(first + t_max);
-    b.returns.resize(first + t_max);
+    // This episode's rows follow those of the episodes before it in the batch.
+    const std::size_t t_max = rewards.size(), row = b.returns.size();
+    b.advantages.resize(row + t_max);
+    b.returns.resize(row + t_max);
     double g = tail;
     for (std::size_t t = t_max; t-- > 0;) {
       g = rewards[t] + c.gamma * g;
-      b.returns[first + t] = static_cast<float>(g);
-      b.advantages[first + t] = static_cast<float>(c.baseline ? g - values[t] : g);
+      b.returns[row + t] = static_cast<float>(g);
+      b.advantages[row + t] = static_cast<float>(c.baseline ? g - values[t] : g);
     }
     if (++pending < c.episodes_per_update && steps < c.total_steps) continue;
     update(out.nets, b, all_rows(b.size()), Surrogate::kVanilla, 0, c.entropy_coef, false);

@@ -31,3 +31,11 @@ if(ARBOR_GCC_AVX512_UNINITIALIZED_BUG)
   list(APPEND ARBOR_GEMM_OPTIONS -Wno-uninitialized)
 endif()
 set_source_files_properties(gemm.cpp PROPERTIES COMPILE_OPTIONS "${ARBOR_GEMM_OPTIONS}")
+# The Winograd convolution kernels too, in the AddressSanitizer build alone:
+# instrumented they ran eight times slower, most of that build's test time
+# going to the nets' forward passes. Conv3x3's inline entries read each
+# buffer's ends in the caller's instrumented code, and the kernels' own test
+# (tests/nn, nn_layers_test) compiles an instrumented copy of this source.
+if(ARBOR_SANITIZE)
+  set_source_files_properties(winograd.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=all)
+endif()

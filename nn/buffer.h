@@ -12,6 +12,17 @@
 
 namespace arbor::nn {
 
+// Reads the first and last of `n` values at `data`. The sanitizer builds
+// leave nn/'s hot kernels uninstrumented (nn/CMakeLists.txt); their inline
+// entries call this in the caller's instrumented code, so a buffer too
+// short for what is passed is still reported where it is passed.
+template <class T>
+void touch_ends(const T* data, std::size_t n) {
+  if (n == 0) return;
+  [[maybe_unused]] volatile T first = data[0];
+  [[maybe_unused]] volatile T last = data[n - 1];
+}
+
 template <class T>
 struct AlignedAllocator {
   using value_type = T;

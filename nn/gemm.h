@@ -12,6 +12,7 @@
 #include <cstddef>
 
 #include "core/check.h"
+#include "nn/buffer.h"
 
 namespace arbor::nn {
 
@@ -42,21 +43,13 @@ template <class T>
 void product(Matrix<T> c, ConstMatrix<T> a, ConstMatrix<T> b, bool accumulate);
 
 template <class T>
-void touch_ends(const T* data, int rows, int cols) {
-  const std::size_t n = static_cast<std::size_t>(rows) * cols;
-  if (n == 0) return;
-  [[maybe_unused]] volatile T first = data[0];
-  [[maybe_unused]] volatile T last = data[n - 1];
-}
-
-template <class T>
 void checked_product(Matrix<T> c, ConstMatrix<T> a, ConstMatrix<T> b, bool accumulate) {
   ARBOR_CHECK_EQ(a.op_cols(), b.op_rows());
   ARBOR_CHECK_EQ(c.rows, a.op_rows());
   ARBOR_CHECK_EQ(c.cols, b.op_cols());
-  touch_ends(a.data, a.rows, a.cols);
-  touch_ends(b.data, b.rows, b.cols);
-  touch_ends<T>(c.data, c.rows, c.cols);
+  touch_ends(a.data, static_cast<std::size_t>(a.rows) * a.cols);
+  touch_ends(b.data, static_cast<std::size_t>(b.rows) * b.cols);
+  touch_ends<T>(c.data, static_cast<std::size_t>(c.rows) * c.cols);
   product(c, a, b, accumulate);
 }
 

@@ -492,7 +492,7 @@ void Conv3x3<T>::run(const T* x, int n, Store&& store) const {
 }
 
 template <class T>
-void Conv3x3<T>::forward(const T* x, int n, T* y) const {
+void Conv3x3<T>::forward_kernel(const T* x, int n, T* y) const {
   const int co = cout_;
   run(x, n, [&](std::size_t pos, int c0, auto lanes, const T* values) {
     std::copy_n(values, lanes(), y + pos * co + c0);
@@ -500,8 +500,8 @@ void Conv3x3<T>::forward(const T* x, int n, T* y) const {
 }
 
 template <class T>
-void Conv3x3<T>::forward(const T* x, int n, T* y,
-                         const ConvEpilogue& ep) const requires std::is_same_v<T, float> {
+void Conv3x3<T>::forward_kernel(const T* x, int n, T* y,
+                                const ConvEpilogue& ep) const requires std::is_same_v<T, float> {
   const int co = cout_;
   run(x, n, [&](std::size_t pos, int c0, auto lanes, const T* values) {
     constexpr int L = lanes();
@@ -519,7 +519,7 @@ void Conv3x3<T>::forward(const T* x, int n, T* y,
 }
 
 template <class T>
-void Conv3x3<T>::backward_weights(const T* x, const T* dy, int n, T* dw) const {
+void Conv3x3<T>::backward_weights_kernel(const T* x, const T* dy, int n, T* dw) const {
   const int a = mats_.alpha, a2 = a * a, per_sample = tiles_y_ * tiles_x_;
   const int tiles = n * per_sample;
   Scratch& sc = scratch();

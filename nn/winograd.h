@@ -48,18 +48,43 @@ class Conv3x3 {
   // Transforms [cout][cin][3][3] weights; call again after every update.
   void set_weights(std::span<const T> weights);
 
-  // y = conv(x), then the epilogue (float only) per element.
-  void forward(const T* x, int n, T* y) const;
+  // y = conv(x), then the epilogue (float only) per element. These entries
+  // run in the caller's code: the sanitizer builds leave the kernels below
+  // uninstrumented (nn/CMakeLists.txt), so each buffer's ends are read here.
+  void forward(const T* x, int n, T* y) const {
+    touch_ends(x, values(n, cin_));
+    touch_ends<T>(y, values(n, cout_));
+    forward_kernel(x, n, y);
+  }
   void forward(const T* x, int n, T* y,
-               const ConvEpilogue& epilogue) const requires std::is_same_v<T, float>;
+               const ConvEpilogue& epilogue) const requires std::is_same_v<T, float> {
+    touch_ends(x, values(n, cin_));
+    touch_ends<T>(y, values(n, cout_));
+    if (epilogue.bias) touch_ends(epilogue.bias, static_cast<std::size_t>(cout_));
+    if (epilogue.residual) touch_ends(epilogue.residual, values(n, cout_));
+    forward_kernel(x, n, y, epilogue);
+  }
   // dw += dLoss/dweights given the layer's input x and the output gradient dy.
-  void backward_weights(const T* x, const T* dy, int n, T* dw) const;
+  void backward_weights(const T* x, const T* dy, int n, T* dw) const {
+    touch_ends(x, values(n, cin_));
+    touch_ends(dy, values(n, cout_));
+    touch_ends<T>(dw, static_cast<std::size_t>(cout_) * cin_ * 9);
+    backward_weights_kernel(x, dy, n, dw);
+  }
 
   // The convolution whose forward is this one's gradient with respect to its
   // input: weights flipped in space, cin and cout swapped.
   static Buffer<T> transposed_weights(std::span<const T> weights, int cin, int cout);
 
  private:
+  std::size_t values(int n, int channels) const {
+    return static_cast<std::size_t>(n) * height_ * width_ * channels;
+  }
+  void forward_kernel(const T* x, int n, T* y) const;
+  void forward_kernel(const T* x, int n, T* y,
+                      const ConvEpilogue& epilogue) const requires std::is_same_v<T, float>;
+  void backward_weights_kernel(const T* x, const T* dy, int n, T* dw) const;
+
   // The transformed input and the GEMM products go to per-thread scratch
   // shared by every layer: sized by the first call, then never allocated.
   struct Scratch {

@@ -1,8 +1,12 @@
 // Winograd convolutions against direct convolution: the transform matrices
 // in one dimension, then whole layers (forward, gradient by the weights,
-// gradient by the input) on square and rectangular boards for every tile.
+// gradient by the input, the inference epilogue) on square and rectangular
+// boards for every tile. In the AddressSanitizer build this suite runs its
+// own instrumented copy of the kernels (tests/nn/CMakeLists.txt), and a
+// buffer too short for a layer is reported where it is passed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/rng.h"
@@ -133,6 +137,49 @@ TEST(Winograd, SinglePrecisionStaysWithin1e4OfDirect) {
       worst = std::max(worst, std::abs(y[i] - expected[i]));
     EXPECT_LT(worst, 1e-4) << "tile " << tile;
   }
+}
+
+TEST(Winograd, TheEpilogueAddsBiasAndResidualThenRectifies) {
+  // y = relu(conv(x) + bias + residual), against the plain forward pass
+  // and the three steps by hand, on a board whose tiles overhang its edge.
+  for (const int tile : {2, 3, 4}) {
+    Rng rng(static_cast<std::uint64_t>(10 + tile));
+    const int h = 7, w = 5, cin = 3, cout = 20, n = 2;
+    const auto values = [&](std::size_t count) {
+      const auto d = random_vector(count, rng);
+      return std::vector<float>(d.begin(), d.end());
+    };
+    const std::vector<float> x = values(static_cast<std::size_t>(n) * h * w * cin);
+    const std::vector<float> weights = values(static_cast<std::size_t>(cout) * cin * 9);
+    const std::vector<float> bias = values(cout);
+    const std::vector<float> residual = values(static_cast<std::size_t>(n) * h * w * cout);
+    Conv3x3<float> conv(cin, cout, h, w, tile);
+    conv.set_weights(weights);
+    std::vector<float> plain(residual.size()), fused(residual.size());
+    conv.forward(x.data(), n, plain.data());
+    conv.forward(x.data(), n, fused.data(), ConvEpilogue{bias.data(), residual.data(), true});
+    int rectified = 0;
+    for (std::size_t i = 0; i < fused.size(); ++i) {
+      const float sum = plain[i] + bias[i % cout] + residual[i];
+      ASSERT_NEAR(fused[i], std::max(sum, 0.0f), 1e-5f) << "tile " << tile << " at " << i;
+      rectified += sum < 0;
+    }
+    EXPECT_GT(rectified, 0);  // the ReLU had something to do
+  }
+}
+
+TEST(Winograd, AnInputShorterThanTheLayerIsReportedUnderAddressSanitizer) {
+#if defined(__SANITIZE_ADDRESS__)
+  // A 9x9 layer of 2 channels reads 162 values a sample; the input holds
+  // 161 (a plain vector: Buffer rounds its allocations up to 64 bytes).
+  Conv3x3<float> conv(2, 2, 9, 9);
+  conv.set_weights(std::vector<float>(2 * 2 * 9, 0.5f));
+  const std::vector<float> x(161);
+  std::vector<float> y(162);
+  EXPECT_DEATH(conv.forward(x.data(), 1, y.data()), "heap-buffer-overflow");
+#else
+  GTEST_SKIP() << "needs the AddressSanitizer build";
+#endif
 }
 
 }  // namespace

@@ -51,6 +51,7 @@ class Seat {
   std::vector<std::pair<Action, int>> last_visits() const {
     return bot_ ? bot_->last_visits() : std::vector<std::pair<Action, int>>{};
   }
+  double last_root_value() const { return bot_ ? bot_->last_root_value() : 0.0; }
 
  private:
   std::unique_ptr<StrategoBot> bot_;
@@ -185,7 +186,8 @@ double run_stratego_match(const StrategoMatchConfig& cfg) {
       ARBOR_CHECK(state.is_legal(m));
       if (store) {
         if (auto policy = policy_of(mover.last_visits()); !policy.empty())
-          record.samples.push_back({state.ply(), std::move(policy), 0.0f, state.to_move(), 0.0f});
+          record.samples.push_back({state.ply(), std::move(policy), 0.0f, state.to_move(),
+                                    static_cast<float>(mover.last_root_value())});
         record.moves.push_back(m);
       }
       state.apply(m);

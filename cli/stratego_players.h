@@ -131,6 +131,9 @@ class StrategoBot {
   // The root visits of the last choice's search (a net's policy target);
   // empty for a bot that does not search one tree.
   virtual std::vector<std::pair<Action, int>> last_visits() const { return {}; }
+  // That search's value of the position for the bot, in [-1, 1] (a value
+  // target's other half); 0 for a bot that does not search one tree.
+  virtual double last_root_value() const { return 0; }
 };
 
 class RandomStrategoBot final : public StrategoBot {
@@ -230,6 +233,7 @@ class IsmctsStrategoBot final : public StrategoBot {
     return searched_move(best, search_.root_visits(), obs.ply, s_.explore_plies, rng_);
   }
   std::vector<std::pair<Action, int>> last_visits() const override { return search_.root_visits(); }
+  double last_root_value() const override { return search_.root_value(); }
 
  private:
   StrategoBotSettings s_;
@@ -262,6 +266,7 @@ class NetStrategoBot final : public StrategoBot {
   }
   Action choose(const stratego::Observation& obs) override {
     deals_.observe(obs);
+    player_ = obs.player;
     const Deal<stratego::State> deal = [&obs, this](Rng& r) { return deals_.deal(obs, r); };
     if (searches_) {
       const Action best = search_.search(deal, s_.playouts, rng_, s_.seconds);
@@ -281,6 +286,7 @@ class NetStrategoBot final : public StrategoBot {
     if (!searches_) return {};
     return search_.root_visits();
   }
+  double last_root_value() const override { return searches_ ? search_.root_value(player_) : 0.0; }
 
  private:
   using Leaf = MixedEvaluator<LoadedNetForSearch<stratego::State>::Eval, StrategoRollout>;
@@ -289,6 +295,7 @@ class NetStrategoBot final : public StrategoBot {
   std::unique_ptr<LoadedNetForSearch<stratego::State>> net_;  // outlives the search's evaluator
   IsPuct<stratego::State, Leaf> search_;
   bool searches_;
+  int player_ = 0;  // the last choice's mover
   StrategoDeals deals_;
 };
 

@@ -65,6 +65,7 @@ struct ZeroConfig {
   double l2 = 1e-4;
   double weight_decay = 0;
   double value_weight = 1.0;
+  double root_value_weight = 0.0;
   double ownership_weight = selfplay::TrainConfig{}.ownership_weight;
   double score_weight = selfplay::TrainConfig{}.score_weight;
   // gating
@@ -142,6 +143,10 @@ void add_train(Options& o, ZeroConfig& c) {
   o.add("value-weight", &c.value_weight,
         "Weight of the value loss (below 1 against over-fitting the few results of a small run)",
         0.0, 100.0);
+  o.add("value-target-q", &c.root_value_weight,
+        "Share of the search's root value in the value target, the rest the game's outcome "
+        "(for stores whose searches stored their root values)",
+        0.0, 1.0);
   o.add("ownership-weight", &c.ownership_weight,
         "Weight of the ownership loss (the mean over points of the squared error), for a net "
         "with aux heads",
@@ -417,6 +422,7 @@ int train_phase(selfplay::Store& store, const ZeroConfig& c, const S& start) {
   tc.window = c.window;
   tc.l2 = c.l2;
   tc.value_weight = static_cast<float>(c.value_weight);
+  tc.root_value_weight = static_cast<float>(c.root_value_weight);
   tc.ownership_weight = static_cast<float>(c.ownership_weight);
   tc.score_weight = static_cast<float>(c.score_weight);
   Rng rng(static_cast<std::uint64_t>(c.seed) * 7919 + static_cast<std::uint64_t>(opt.steps()));

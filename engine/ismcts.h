@@ -272,6 +272,19 @@ class SoIsmcts {
     return info_tree::child_visits(nodes_, 0);
   }
 
+  // The searcher's mean return over the last search's iterations (each
+  // passes through one root move, the searcher's); 0 before any.
+  double root_value() const {
+    if (nodes_.empty()) return 0;
+    double sum = 0;
+    int visits = 0;
+    for (int child : nodes_[0].children) {
+      sum += nodes_[static_cast<std::size_t>(child)].value;
+      visits += nodes_[static_cast<std::size_t>(child)].visits;
+    }
+    return visits > 0 ? sum / visits : 0.0;
+  }
+
  private:
   // An action's statistics for one private detail of its mover.
   struct Keyed {

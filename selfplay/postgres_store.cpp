@@ -256,7 +256,8 @@ class PostgresStore final : public Store {
   std::vector<StoredSample> samples_by_id(const std::vector<std::int64_t>& ids) override {
     std::lock_guard lock(mutex_);
     const PgResult r = db_.query(
-        "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed FROM unnest($1::bigint[]) WITH "
+        "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed, s.root_value FROM "
+        "unnest($1::bigint[]) WITH "
         "ORDINALITY "
         "AS p(id, k) JOIN samples s ON s.id = p.id JOIN games g ON g.id = s.game ORDER BY p.k",
         {array_of(ids)});
@@ -281,9 +282,11 @@ class PostgresStore final : public Store {
       // One round trip for all n draws, in the order drawn (a pick may
       // repeat: draws are with replacement).
       const PgResult r = db_.query(
-          "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed FROM unnest($1::bigint[]) WITH "
+          "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed, s.root_value FROM "
+          "unnest($1::bigint[]) WITH "
           "ORDINALITY "
-          "AS p(pick, k) CROSS JOIN LATERAL (SELECT id, ply, policy, z, game FROM samples WHERE "
+          "AS p(pick, k) CROSS JOIN LATERAL (SELECT id, ply, policy, z, game, root_value FROM "
+          "samples WHERE "
           "id >= p.pick ORDER BY id LIMIT 1) s JOIN games g ON g.id = s.game ORDER BY p.k",
           {array_of(rows::window_picks(low, top, n, rng))});
       for (int i = 0; i < r.rows(); ++i) out.push_back(sample_of(r, i));
@@ -375,12 +378,13 @@ class PostgresStore final : public Store {
   }
 
  private:
-  // A row of (id, ply, policy, z, the game's moves, the game's seed).
+  // A row of (id, ply, policy, z, the game's moves, the game's seed, root value).
   StoredSample sample_of(const PgResult& r, int row) const {
     StoredSample s;
     s.id = r.integer(row, 0);
     s.policy = decode_policy(r.bytes(row, 2));
     s.z = static_cast<float>(r.real(row, 3));
+    s.root_value = static_cast<float>(r.real(row, 6));
     s.game_seed = static_cast<std::uint64_t>(r.integer(row, 5));
     rows::split_at_sample(r.text(row, 4), r.integer(row, 1), s.id, db_.location(), s.moves,
                           s.later_moves);

@@ -235,7 +235,8 @@ class SqliteStore final : public Store {
       std::vector<StoredSample> out;
       Statement st(
           db_.handle(),
-          "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed FROM samples s JOIN games g ON "
+          "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed, s.root_value FROM samples s "
+          "JOIN games g ON "
           "g.id = s.game WHERE s.id = ?");
       for (const std::int64_t id : ids) {
         st.reset();
@@ -256,10 +257,12 @@ class SqliteStore final : public Store {
       if (count == 0) return out;
       const std::int64_t low = scalar_bound("SELECT coalesce(min(id), 0) FROM samples WHERE id > ?",
                                             rows::window_floor(top, window));
-      Statement st(db_.handle(),
-                   "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed FROM samples s JOIN games g "
-                   "ON g.id = s.game "
-                   "WHERE s.id >= ? ORDER BY s.id LIMIT 1");
+      Statement st(
+          db_.handle(),
+          "SELECT s.id, s.ply, s.policy, s.z, g.moves, g.seed, s.root_value FROM samples s "
+          "JOIN games g "
+          "ON g.id = s.game "
+          "WHERE s.id >= ? ORDER BY s.id LIMIT 1");
       // Ids are dense within a run, so a uniform id is a uniform sample; a
       // gap (none today) would give its successor.
       for (const std::int64_t pick : rows::window_picks(low, top, n, rng)) {
@@ -401,12 +404,13 @@ class SqliteStore final : public Store {
     }
   }
 
-  // A row of (id, ply, policy, z, the game's moves, the game's seed).
+  // A row of (id, ply, policy, z, the game's moves, the game's seed, root value).
   StoredSample sample_of(const Statement& st) const {
     StoredSample s;
     s.id = st.integer(0);
     s.policy = decode_policy(st.blob(2));
     s.z = static_cast<float>(st.real(3));
+    s.root_value = static_cast<float>(st.real(6));
     s.game_seed = static_cast<std::uint64_t>(st.integer(5));
     rows::split_at_sample(st.text(4), st.integer(1), s.id, db_.path(), s.moves, s.later_moves);
     return s;

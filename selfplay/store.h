@@ -81,6 +81,7 @@ struct StoredSample {
   std::vector<int> later_moves;
   std::vector<std::pair<int, float>> policy;
   float z = 0;
+  float root_value = 0;  // the search's value at the sample, the mover's view
   // The game's seed: where a game's start is dealt rather than fixed (a
   // Stratego game's armies), the start it was played from.
   std::uint64_t game_seed = 0;

@@ -23,6 +23,10 @@ struct TrainConfig {
   int log_every = 10;
   float value_weight = 1.0f;   // 0: the policy alone (a supervised policy net)
   float policy_weight = 1.0f;  // 0: the value alone (AlphaGo's value net)
+  // The value target (1 - w) z + w q, q the search's root value stored with
+  // the sample: one game's outcome is a noisy label for a position, the
+  // search's value a biased but steadier one. 0: the outcome alone.
+  float root_value_weight = 0.0f;
   // The aux heads' loss weights, for a net with them (KataGo weighs its
   // ownership term 1.5 and its score term well below the value's).
   float ownership_weight = 1.5f;
@@ -97,7 +101,8 @@ void fill_aux_targets(const S& position, const StoredSample& sample, int sym, st
 // `start`: the position every stored game began from, or a DealtStart.
 template <class Start>
 void fill_batch(const Start& start, const std::vector<StoredSample>& samples, bool augment,
-                Rng& rng, nn::TrainingBatch& batch, const nn::NetConfig& net) {
+                Rng& rng, nn::TrainingBatch& batch, const nn::NetConfig& net,
+                float root_value_weight = 0.0f) {
   batch.resize(net, static_cast<int>(samples.size()), true);
   std::vector<float> planes(static_cast<std::size_t>(net.input_size())), moved(planes.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -125,7 +130,8 @@ void fill_batch(const Start& start, const std::vector<StoredSample>& samples, bo
       if (!batch.legal[target]) throw StoreError("a stored policy puts weight on an illegal move");
       batch.policy[target] = p / mass;
     }
-    batch.value[i] = samples[i].z;
+    batch.value[i] =
+        (1 - root_value_weight) * samples[i].z + root_value_weight * samples[i].root_value;
     if (net.aux_heads) fill_aux_targets(s, samples[i], sym, i, batch, net);
   }
 }
@@ -148,7 +154,7 @@ TrainReport train_on(const Start& start, Draw&& draw, nn::PolicyValueNet<float>&
   for (int step = 0; step < config.steps; ++step) {
     const std::vector<StoredSample> samples = draw(config.batch, rng);
     if (samples.empty()) throw StoreError("the store holds no samples to train on");
-    fill_batch(start, samples, config.augment, rng, batch, net.config());
+    fill_batch(start, samples, config.augment, rng, batch, net.config(), config.root_value_weight);
     batch.value_weight = config.value_weight;
     batch.policy_weight = config.policy_weight;
     batch.ownership_weight = config.ownership_weight;

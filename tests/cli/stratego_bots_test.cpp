@@ -122,6 +122,12 @@ TEST(StrategoBots, SearchesTakeAFlagEveryDealPutsInReach) {
     cfg.model = model;
     auto bot = make_stratego_bot(cfg);
     EXPECT_EQ(s.action_to_string(bot->choose(s.observation(0))), "d2-d4") << kind;
+    // The searchers of one tree know they have won: their root value, a
+    // value target's other half, is the win the most visited move takes.
+    if (std::string(kind) == "ismcts" || std::string(kind) == "isnet")
+      EXPECT_GT(bot->last_root_value(), 0.8) << kind;
+    else
+      EXPECT_EQ(bot->last_root_value(), 0.0) << kind;
   }
 }
 
@@ -305,6 +311,7 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
   ASSERT_GT(ids.size(), 40u);
   const std::vector<selfplay::StoredSample> samples = store->samples_by_id(ids);
   std::set<std::uint64_t> seeds;
+  double agreement = 0;  // the searches' values against the outcomes
   for (const selfplay::StoredSample& sample : samples) {
     seeds.insert(sample.game_seed);
     const State position = selfplay::replay(stratego_game_start(sample.game_seed), sample.moves);
@@ -312,6 +319,8 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
     ASSERT_TRUE(end.is_terminal());
     const float z = end.winner() < 0 ? 0.0f : end.winner() == position.to_move() ? 1.0f : -1.0f;
     EXPECT_EQ(sample.z, z);
+    EXPECT_LE(std::abs(sample.root_value), 1.0f);
+    agreement += sample.root_value * z;
     float mass = 0;
     for (const auto& [a, p] : sample.policy) {
       EXPECT_TRUE(position.is_legal(a));
@@ -320,6 +329,9 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
     EXPECT_NEAR(mass, 1.0f, 1e-5f);
   }
   EXPECT_EQ(seeds.size(), 2u);  // pairs of games share their armies
+  // The stored root values are the searches' own, which lean towards the
+  // outcome the game then had.
+  EXPECT_GT(agreement / static_cast<double>(samples.size()), 0.1);
   // Overfit: the net learns these targets, positions rebuilt from the seeds.
   nn::PolicyValueNet<float> net = stratego_net(1, 11);
   const nn::NetConfig& c = net.config();

@@ -43,7 +43,7 @@ GameRecord synthetic_game(std::uint64_t seed, const std::string& worker) {
     s.to_move = ply % 2;
     s.z = s.to_move == 0 ? g.result : -g.result;
     s.policy = {{g.moves[static_cast<std::size_t>(ply)], 0.75f}, {81, 0.25f}};
-    s.root_value = 0.5f;
+    s.root_value = 0.5f - 0.01f * static_cast<float>(ply);
     g.samples.push_back(s);
   }
   return g;
@@ -124,6 +124,7 @@ TEST_P(StoreTest, WritesAndReadsBack) {
   std::vector<std::vector<int>> games;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) games.push_back(synthetic_game(seed, "").moves);
   Rng rng(1);
+  std::vector<std::int64_t> ids;
   for (const StoredSample& s : store->sample_window(1 << 20, 200, rng)) {
     // The moves before the sample and after it make up its whole game.
     std::vector<int> whole = s.moves;
@@ -134,7 +135,15 @@ TEST_P(StoreTest, WritesAndReadsBack) {
     EXPECT_FLOAT_EQ(s.policy[0].second, 0.75f);
     EXPECT_EQ(s.policy[1].first, 81);
     EXPECT_TRUE(s.z == 1.0f || s.z == -1.0f);
+    // The search's value at the sample, which a value target may mix in.
+    EXPECT_FLOAT_EQ(s.root_value, 0.5f - 0.01f * static_cast<float>(s.moves.size()));
+    ids.push_back(s.id);
   }
+  // By id, as supervised training reads them: the same samples.
+  const std::vector<StoredSample> by_id = store->samples_by_id(ids);
+  ASSERT_EQ(by_id.size(), ids.size());
+  for (const StoredSample& s : by_id)
+    EXPECT_FLOAT_EQ(s.root_value, 0.5f - 0.01f * static_cast<float>(s.moves.size()));
 }
 
 TEST_P(StoreTest, NoResignGamesReadBackNewestFirstWithTheirValues) {

@@ -144,5 +144,33 @@ TEST(AuxTargets, AreTheFinalCountOfGamesThatEndOnTheBoardInEachMoversView) {
   for (float m : none.aux_mask) EXPECT_EQ(m, 0.0f);
 }
 
+TEST(ValueTarget, MixesTheOutcomeWithTheSearchsValueByItsShare) {
+  // Two 5x5 positions: a loss that the search valued at +0.5, a win that
+  // it valued at -0.25.
+  const go::State start(5);
+  std::vector<selfplay::StoredSample> samples(2);
+  samples[0].moves = {};
+  samples[0].later_moves = {0, 24};
+  samples[0].policy = {{0, 1.0f}};
+  samples[0].z = -1.0f;
+  samples[0].root_value = 0.5f;
+  samples[1].moves = {0};
+  samples[1].later_moves = {24};
+  samples[1].policy = {{24, 1.0f}};
+  samples[1].z = 1.0f;
+  samples[1].root_value = -0.25f;
+  nn::NetConfig net;
+  net.input_planes = start.plane_shape().planes;
+  net.height = net.width = 5;
+  net.num_actions = start.num_actions();
+  Rng rng(1);
+  for (const float w : {0.0f, 0.25f, 1.0f}) {
+    nn::TrainingBatch batch;
+    selfplay::fill_batch(start, samples, false, rng, batch, net, w);
+    EXPECT_FLOAT_EQ(batch.value[0], -1.0f + w * 1.5f) << w;
+    EXPECT_FLOAT_EQ(batch.value[1], 1.0f - w * 1.25f) << w;
+  }
+}
+
 }  // namespace
 }  // namespace arbor

@@ -38,6 +38,10 @@ q() { sqlite3 "$zero/stratego.sqlite" "$1"; }
   fail "not a game a worker and generation: $(q "SELECT group_concat(worker) FROM games")"
 [[ $(q "SELECT count(*) FROM samples s JOIN games g ON g.id = s.game WHERE g.worker LIKE 'gen1-%'") -gt 10 ]] ||
   fail "too few samples of generation 1"
+# Each sample carries its search's root value, which the trainer may mix
+# into the value target (VALUE_TARGET_Q, used by the resumed run below).
+[[ $(q "SELECT count(*) FROM samples WHERE root_value != 0 AND abs(root_value) <= 1") -gt 10 ]] ||
+  fail "no root values stored"
 grep -q "generation 2 against pimc:ms=5: [0-9.]* of 2" "$out/zero.txt" || { cat "$out/zero.txt"; fail "no evaluation"; }
 # Self-play is gated: generation 1's games are played by whichever of
 # generations 0 and 1 scored more against PIMC (1 on a tie).
@@ -48,7 +52,8 @@ expected=1
 awk -v a="$s0" -v b="$s1" 'BEGIN { exit !(a > b) }' && expected=0
 grep -q "generation 1: 2 self-play games with .* (generation $expected)" "$out/zero.txt" ||
   { cat "$out/zero.txt" "$zero/eval.log"; fail "generation 1 did not play with the better of 0 and 1"; }
-INIT=$model STEPS=2 BATCH=8 bash "$here/tools/stratego_zero" "$zero" 3 2 20 > "$out/zero2.txt"
+INIT=$model STEPS=2 BATCH=8 VALUE_TARGET_Q=0.5 bash "$here/tools/stratego_zero" "$zero" 3 2 20 \
+  > "$out/zero2.txt"
 [[ $(q "SELECT count(*) FROM games") == 6 && $(q "SELECT max(generation) FROM models") == 3 ]] ||
   { cat "$out/zero2.txt"; fail "the resumed loop did not play generation 2 alone and train 3"; }
 bash "$here/tools/stratego_ladder" 2 20 guarded ismcts pimc "isnet:model=$model" > "$out/ladder.txt"

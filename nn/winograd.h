@@ -62,7 +62,9 @@ class Conv3x3 {
     touch_ends<T>(y, values(n, cout_));
     if (epilogue.bias) touch_ends(epilogue.bias, static_cast<std::size_t>(cout_));
     if (epilogue.residual) touch_ends(epilogue.residual, values(n, cout_));
-    forward_kernel(x, n, y, epilogue);
+    // Clang instantiates this entry for double too, by the explicit
+    // instantiation of Conv3x3<double>, in spite of its constraint.
+    if constexpr (std::is_same_v<T, float>) forward_kernel(x, n, y, epilogue);
   }
   // dw += dLoss/dweights given the layer's input x and the output gradient dy.
   void backward_weights(const T* x, const T* dy, int n, T* dw) const {

@@ -31,8 +31,10 @@ namespace arbor::cli {
 // The searchers' exploration when none is given: SO-ISMCTS's is its best
 // against PIMC in 400-game matches (0.3-0.8 all beat sqrt 2 by 5-10 points).
 inline constexpr double kPimcExploration = 1.41421356, kIsmctsExploration = 0.4;
-// IS-PUCT's c_puct when none is given: the tree search's default.
-inline constexpr double kIsPuctExploration = 1.5;
+// IS-PUCT's c_puct when none is given: its best against PIMC at 25 ms a
+// move (400 games each with the shipped net: 1.0 scored 66.9%, 0.5-0.7
+// 61-62%, 1.5 64.2%, 2.5-4 63-64%).
+inline constexpr double kIsPuctExploration = 1.0;
 
 struct StrategoBotSettings {
   std::string kind = "ismcts";

@@ -60,7 +60,9 @@ concept Game = std::copyable<S> &&
   { cs.num_actions() } -> std::same_as<int>;
   { cs.plane_shape() } -> std::same_as<PlaneShape>;
   { cs.encode(planes) } -> std::same_as<void>;
-  // Symmetries of the board (1 where there are none). Symmetry 0 is the
+  // Symmetries of the board: 8 (the dihedral group), 2 (the identity and
+  // the left-right mirror) or 1 (none); games/symmetry.h's
+  // dihedral_element names each as a move of the planes. Symmetry 0 is the
   // identity; `transformed(sym)` is the whole position under symmetry sym,
   // and `symmetry_action(sym, a)` the image of an action.
   { cs.num_symmetries() } -> std::same_as<int>;

@@ -12,6 +12,14 @@ namespace arbor {
 
 inline constexpr int kDihedralCount = 8;
 
+// The dihedral element of a game's symmetry `index` (games/game.h): a game
+// with 8 symmetries has the whole group, index for element; one with 2, the
+// identity and the mirror of the columns (left to right), all a board keeps
+// whose two sides start on different rows (Stratego).
+constexpr int dihedral_element(int num_symmetries, int index) {
+  return num_symmetries == kDihedralCount || index == 0 ? index : 4;
+}
+
 constexpr std::pair<int, int> dihedral_point(int sym, int row, int col, int n) {
   if (sym & 1) std::swap(row, col);
   if (sym & 2) row = n - 1 - row;

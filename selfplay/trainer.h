@@ -79,7 +79,7 @@ concept HasFinalOwnership = requires(const S& s, std::span<float> owner, float& 
 // sample's game if it ended on the board, else none (mask 0: a resigned
 // game, or a game that cannot score ownership).
 template <Game S>
-void fill_aux_targets(const S& position, const StoredSample& sample, int sym, std::size_t i,
+void fill_aux_targets(const S& position, const StoredSample& sample, int element, std::size_t i,
                       nn::TrainingBatch& batch, const nn::NetConfig& net) {
   batch.aux_mask[i] = 0.0f;
   if constexpr (HasFinalOwnership<S>) {
@@ -90,8 +90,8 @@ void fill_aux_targets(const S& position, const StoredSample& sample, int sym, st
     moved.assign(area, 0.0f);
     float margin = 0;
     if (!last.final_ownership(position.to_move(), owner, margin)) return;
-    if (sym != 0) transform_planes(PlaneShape{1, net.height, net.width}, sym, owner, moved);
-    const std::vector<float>& o = sym != 0 ? moved : owner;
+    if (element != 0) transform_planes(PlaneShape{1, net.height, net.width}, element, owner, moved);
+    const std::vector<float>& o = element != 0 ? moved : owner;
     std::copy(o.begin(), o.end(), batch.ownership.begin() + static_cast<std::ptrdiff_t>(i * area));
     batch.score[i] = margin;
     batch.aux_mask[i] = 1.0f;
@@ -109,10 +109,13 @@ void fill_batch(const Start& start, const std::vector<StoredSample>& samples, bo
     const auto s = replay(start_of(start, samples[i]), samples[i].moves);
     const PlaneShape shape = plane_shape_for(s, net.input_planes);  // the net's feature set
     encode_for(s, net.input_planes, planes);
+    // The game's symmetry index, and how it moves the planes.
+    const int symmetries = s.num_symmetries();
     int sym = 0;
-    if (augment && s.num_symmetries() == kDihedralCount && shape.height == shape.width)
-      sym = static_cast<int>(rng.uniform(kDihedralCount));
-    if (sym != 0) transform_planes(shape, sym, planes, moved);
+    if (augment && symmetries > 1 && shape.height == shape.width)
+      sym = static_cast<int>(rng.uniform(static_cast<std::uint32_t>(symmetries)));
+    const int element = dihedral_element(symmetries, sym);
+    if (sym != 0) transform_planes(shape, element, planes, moved);
     const std::vector<float>& in = sym != 0 ? moved : planes;
     std::copy(in.begin(), in.end(),
               batch.inputs.begin() + static_cast<std::ptrdiff_t>(i * planes.size()));
@@ -132,7 +135,7 @@ void fill_batch(const Start& start, const std::vector<StoredSample>& samples, bo
     }
     batch.value[i] =
         (1 - root_value_weight) * samples[i].z + root_value_weight * samples[i].root_value;
-    if (net.aux_heads) fill_aux_targets(s, samples[i], sym, i, batch, net);
+    if (net.aux_heads) fill_aux_targets(s, samples[i], element, i, batch, net);
   }
 }
 

@@ -62,6 +62,11 @@ int setup_cell(int owner, int i) {
   return owner == 0 ? row * kSize + col : (kSize - 1 - row) * kSize + (kSize - 1 - col);
 }
 
+// A square under the left-right mirror (-1, no square, stays -1).
+int mirrored(int cell) {
+  return cell < 0 ? cell : cell - cell % kSize + (kSize - 1 - cell % kSize);
+}
+
 }  // namespace
 
 double piece_value(Rank r) {
@@ -300,6 +305,26 @@ void State::finish_if_stuck() {
 Returns State::returns() const {
   if (!over_ || winner_ < 0) return kDraw;
   return win_for(winner_);
+}
+
+Action State::symmetry_action(int sym, Action a) const {
+  if (sym == 0) return a;
+  return static_cast<Action>(mirrored(a / kCells) * kCells + mirrored(a % kCells));
+}
+
+State State::transformed(int sym) const {
+  if (sym == 0) return *this;
+  State t = *this;
+  t.setup_cells_ = 0;
+  for (int c = 0; c < kCells; ++c) {
+    t.cells_[static_cast<std::size_t>(mirrored(c))] = at(c);
+    if (setup_cells_ >> c & 1) t.setup_cells_ |= std::uint64_t{1} << mirrored(c);
+  }
+  for (std::size_t p = 0; p < 2; ++p) {
+    t.last_from_[p] = static_cast<std::int16_t>(mirrored(last_from_[p]));
+    t.last_to_[p] = static_cast<std::int16_t>(mirrored(last_to_[p]));
+  }
+  return t;
 }
 
 std::uint64_t State::compute_hash() const {

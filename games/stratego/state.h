@@ -131,9 +131,12 @@ class State {
   PlaneShape plane_shape() const { return {kPlanes, kSize, kSize}; }
   void encode(std::span<float> planes) const;
 
-  int num_symmetries() const { return 1; }
-  Action symmetry_action(int, Action a) const { return a; }
-  State transformed(int) const { return *this; }
+  // The board's one symmetry: the left-right mirror (the lakes and the
+  // rules are the same from either side; the rows are not, each army
+  // starting on its own). Symmetry 1 takes column c to 5 - c.
+  int num_symmetries() const { return 2; }
+  Action symmetry_action(int sym, Action a) const;
+  State transformed(int sym) const;
 
   Observation observation(int player) const;
   // A full state consistent with the player's observation, uniform over

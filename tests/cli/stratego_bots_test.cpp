@@ -350,6 +350,7 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
 #endif
   tc.batch = static_cast<int>(samples.size());
   tc.l2 = 0;
+  tc.augment = false;  // the targets as stored: the mirror is checked below
   const selfplay::DealtStart<State> dealt(stratego_game_start);
   selfplay::train_on(
       dealt, [&](int, Rng&) { return samples; }, net, opt, tc, rng, 0);
@@ -396,6 +397,37 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
   EXPECT_LT(kl, 0.1 * kl_uniform) << kl << " nats, uniform priors " << kl_uniform;
   EXPECT_LT(mse, floor + 0.01) << "the floor " << floor;
 #endif
+  // Augmented, as training draws them: each row is its position or the
+  // position's left-right mirror, the planes and the visit shares moved
+  // alike (column c to 5 - c), and both are drawn.
+  nn::TrainingBatch augmented;
+  selfplay::fill_batch(dealt, samples, true, rng, augmented, c);
+  const auto mirror_cell = [](int cell) { return cell / 6 * 6 + 5 - cell % 6; };
+  std::size_t mirrored = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto row_of = [&](const nn::TrainingBatch& b) {
+      const auto first = b.inputs.begin() + static_cast<std::ptrdiff_t>(i) * width;
+      return std::vector<float>(first, first + width);
+    };
+    const std::vector<float> plain = row_of(batch), got = row_of(augmented);
+    std::vector<float> image(plain.size());
+    for (int p = 0; p < c.input_planes; ++p)
+      for (int cell = 0; cell < 36; ++cell)
+        image[static_cast<std::size_t>(p * 36 + mirror_cell(cell))] =
+            plain[static_cast<std::size_t>(p * 36 + cell)];
+    ASSERT_TRUE(got == plain || got == image) << "row " << i;
+    if (got == plain) continue;
+    ++mirrored;
+    const std::size_t row = i * static_cast<std::size_t>(c.num_actions);
+    for (int a = 0; a < c.num_actions; ++a) {
+      const int b = mirror_cell(a / 36) * 36 + mirror_cell(a % 36);
+      ASSERT_EQ(augmented.policy[row + static_cast<std::size_t>(b)], batch.policy[row + a]);
+      ASSERT_EQ(augmented.legal[row + static_cast<std::size_t>(b)], batch.legal[row + a]);
+    }
+    EXPECT_EQ(augmented.value[i], batch.value[i]);
+  }
+  EXPECT_GT(mirrored, n / 4);
+  EXPECT_LT(mirrored, n - n / 4);
   // Other setups cannot be dealt again from a seed: refused.
   StrategoMatchConfig uniform = match;
   uniform.guarded_setups = false;
@@ -470,6 +502,10 @@ TEST(StrategoBots, SearchersKeepTheirOwnExplorationUnlessOneIsGiven) {
   };
   EXPECT_EQ(match("ismcts"), match("ismcts:c=0.4"));
   EXPECT_EQ(match("ismcts"), match("ismcts:opponent=blind"));
+  // IS-PUCT's c_puct is 1.0 unless its spec says otherwise.
+  const std::string net = "model=" + std::string(ARBOR_MODELS_DIR) + "/stratego-isnet.arbnn";
+  EXPECT_EQ(match("isnet:" + net), match("isnet:c=1.0," + net));
+  EXPECT_NE(match("isnet:" + net), match("isnet:c=4," + net));
   const auto zero = testing::run_process({ARBOR_BINARY, "play", "--game", "stratego", "--engine",
                                           "ismcts", "--human", "none", "--c-uct", "0"});
   EXPECT_NE(zero.exit_code, 0);

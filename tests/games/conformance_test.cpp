@@ -253,9 +253,9 @@ TYPED_TEST(Conformance, TransformedPositionsMatchTransformedActionsAndPlanes) {
           std::set<Action> image;
           for (Action a : legal_set(s)) image.insert(s.symmetry_action(sym, a));
           ASSERT_EQ(image, legal_set(t)) << "symmetry " << sym;
-          if (s.num_symmetries() == kDihedralCount) {
+          if (shape.height == shape.width) {
             std::vector<float> moved(planes.size());
-            transform_planes(shape, sym, planes, moved);
+            transform_planes(shape, dihedral_element(s.num_symmetries(), sym), planes, moved);
             ASSERT_EQ(moved, encoded(t)) << "symmetry " << sym;
           }
         }

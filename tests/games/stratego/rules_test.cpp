@@ -156,6 +156,64 @@ TEST(StrategoRules, StepsSlidesLakesAndFixedPieces) {
   EXPECT_FALSE(has(m2, "c1-f1"));  // past the Miner: no
 }
 
+TEST(StrategoRules, TheMirrorTakesEachFileToItsOpposite) {
+  const State s = State::from_board(
+      "bF . . . . . "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . b3 . . . "
+      "rB r2 . . . rF");
+  const State mirror = State::from_board(
+      ". . . . . bF "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . . b3 . . "
+      "rF . . . r2 rB");
+  ASSERT_EQ(s.num_symmetries(), 2);
+  EXPECT_EQ(s.transformed(0), s);
+  EXPECT_EQ(s.transformed(1), mirror);
+  EXPECT_EQ(mirror.transformed(1), s);
+  EXPECT_EQ(moves_of(mirror), (std::vector<std::string>{"e1-b1", "e1-c1", "e1-d1", "e1-e2"}));
+  EXPECT_EQ(s.action_to_string(s.symmetry_action(1, move(s, "b1-d1"))), "e1-c1");
+  EXPECT_EQ(s.action_to_string(s.symmetry_action(1, move(s, "b1-b2"))), "e1-e2");
+
+  // The shuttle count and the last moves go along: the mirrored game
+  // forbids the mirrored fourth shuttle.
+  State a = State::from_board(
+      "bF . . . . b3 "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . . . . . "
+      "r3 . . . . rF");
+  State b = a.transformed(1);
+  for (const char* m : {"a1-a2", "f6-f5", "a2-a1", "f5-f6", "a1-a2", "f6-f5"}) {
+    const Action x = move(a, m);
+    a.apply(x);
+    b.apply(move(b, a.action_to_string(a.symmetry_action(1, x)).c_str()));
+    ASSERT_EQ(b, a.transformed(1)) << m;
+  }
+  EXPECT_FALSE(has(moves_of(b), "f2-f1"));
+  EXPECT_TRUE(has(moves_of(b), "f2-f3"));
+
+  // A random game and its mirror, move by move, to the same result.
+  Rng rng(7);
+  State game = State::random(rng, State::Setups::kGuarded), image = game.transformed(1);
+  ActionList legal;
+  while (!game.is_terminal()) {
+    game.legal_actions(legal);
+    const Action x = legal[rng.uniform(static_cast<std::uint32_t>(legal.size()))];
+    ASSERT_TRUE(image.is_legal(game.symmetry_action(1, x)));
+    image.apply(game.symmetry_action(1, x));
+    game.apply(x);
+    ASSERT_EQ(image, game.transformed(1)) << "ply " << game.ply();
+  }
+  EXPECT_TRUE(image.is_terminal());
+  EXPECT_EQ(image.returns(), game.returns());
+}
+
 TEST(StrategoRules, CombatTable) {
   struct Case {
     const char *red, *blue;

@@ -131,14 +131,30 @@ TEST(StrategoPlayout, TakesTheFlagThenTheBestCaptureAndKeepsItsPieces) {
   }
 }
 
-TEST(StrategoRules, StepsSlidesLakesAndFixedPieces) {
-  const State s = State::from_board(
+// A Red Scout on b1 beside its Bomb, a Blue Miner on c2 in its way.
+State scout_on_b1() {
+  return State::from_board(
       "bF . . . . . "
       ". . . . . . "
       ". ~ . . ~ . "
       ". ~ . . ~ . "
       ". . b3 . . . "
       "rB r2 . . . rF");
+}
+
+// Each side's Miner in a corner, free to shuttle.
+State miners_in_corners() {
+  return State::from_board(
+      "bF . . . . b3 "
+      ". . . . . . "
+      ". ~ . . ~ . "
+      ". ~ . . ~ . "
+      ". . . . . . "
+      "r3 . . . . rF");
+}
+
+TEST(StrategoRules, StepsSlidesLakesAndFixedPieces) {
+  const State s = scout_on_b1();
   const auto m = moves_of(s);
   // The Scout on b1 slides right to c1..e1 and up b2; b3 is a lake.
   EXPECT_EQ(m, (std::vector<std::string>{"b1-b2", "b1-c1", "b1-d1", "b1-e1"}));
@@ -157,13 +173,7 @@ TEST(StrategoRules, StepsSlidesLakesAndFixedPieces) {
 }
 
 TEST(StrategoRules, TheMirrorTakesEachFileToItsOpposite) {
-  const State s = State::from_board(
-      "bF . . . . . "
-      ". . . . . . "
-      ". ~ . . ~ . "
-      ". ~ . . ~ . "
-      ". . b3 . . . "
-      "rB r2 . . . rF");
+  const State s = scout_on_b1();
   const State mirror = State::from_board(
       ". . . . . bF "
       ". . . . . . "
@@ -181,13 +191,7 @@ TEST(StrategoRules, TheMirrorTakesEachFileToItsOpposite) {
 
   // The shuttle count and the last moves go along: the mirrored game
   // forbids the mirrored fourth shuttle.
-  State a = State::from_board(
-      "bF . . . . b3 "
-      ". . . . . . "
-      ". ~ . . ~ . "
-      ". ~ . . ~ . "
-      ". . . . . . "
-      "r3 . . . . rF");
+  State a = miners_in_corners();
   State b = a.transformed(1);
   for (const char* m : {"a1-a2", "f6-f5", "a2-a1", "f5-f6", "a1-a2", "f6-f5"}) {
     const Action x = move(a, m);
@@ -273,13 +277,7 @@ TEST(StrategoRules, RevealsAndMovedFlags) {
 }
 
 TEST(StrategoRules, ShuttlingIsCappedAtThreeMoves) {
-  State s = State::from_board(
-      "bF . . . . b3 "
-      ". . . . . . "
-      ". ~ . . ~ . "
-      ". ~ . . ~ . "
-      ". . . . . . "
-      "r3 . . . . rF");
+  State s = miners_in_corners();
   const char* red[] = {"a1-a2", "a2-a1", "a1-a2"};
   const char* blue[] = {"f6-f5", "f5-f6", "f6-f5"};
   for (int i = 0; i < 3; ++i) {

@@ -7,6 +7,7 @@
 
 #include "core/check.h"
 #include "core/fixed_vector.h"
+#include "games/symmetry.h"
 #include "games/zobrist.h"
 
 namespace arbor::stratego {
@@ -62,9 +63,12 @@ int setup_cell(int owner, int i) {
   return owner == 0 ? row * kSize + col : (kSize - 1 - row) * kSize + (kSize - 1 - col);
 }
 
-// A square under the left-right mirror (-1, no square, stays -1).
+// A square under the left-right mirror, the dihedral element the planes
+// move by (-1, no square, stays -1).
 int mirrored(int cell) {
-  return cell < 0 ? cell : cell - cell % kSize + (kSize - 1 - cell % kSize);
+  if (cell < 0) return cell;
+  const auto [row, col] = dihedral_point(dihedral_element(2, 1), cell / kSize, cell % kSize, kSize);
+  return row * kSize + col;
 }
 
 }  // namespace

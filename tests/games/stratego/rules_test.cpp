@@ -131,7 +131,7 @@ TEST(StrategoPlayout, TakesTheFlagThenTheBestCaptureAndKeepsItsPieces) {
   }
 }
 
-// A Red Scout on b1 beside its Bomb, a Blue Miner on c2 in its way.
+// A Red Scout on b1 between its Bomb and the open first row, a Blue Miner on c2.
 State scout_on_b1() {
   return State::from_board(
       "bF . . . . . "

@@ -49,6 +49,7 @@ class BatchQueue {
     inputs_.resize(static_cast<std::size_t>(config_.max_batch * backend_.input_size()));
     logits_.resize(static_cast<std::size_t>(config_.max_batch * backend_.num_actions()));
     values_.resize(static_cast<std::size_t>(config_.max_batch));
+    batches_of_size_.assign(static_cast<std::size_t>(config_.max_batch) + 1, 0);
     // Batches of one need no batcher: each caller runs the net itself, in
     // turn, without two thread hand-offs an evaluation.
     if (config_.max_batch > 1) thread_ = std::thread([this] { run(); });
@@ -71,7 +72,7 @@ class BatchQueue {
     if (!thread_.joinable()) {
       std::lock_guard lock(mutex_);
       backend_.evaluate(input, 1, logits, values_.data());
-      batch_sizes_.push_back(1);
+      ++batches_of_size_[1];
       return values_[0];
     }
     Request r{input, logits, 0.0f, false};
@@ -85,10 +86,12 @@ class BatchQueue {
     return r.value;
   }
 
-  // Sizes of the batches run so far (for tests and benchmarks).
-  std::vector<int> batch_sizes() const {
+  // How many batches of each size (the index) have run so far, for tests
+  // and benchmarks: counts, so that a long search's memory does not grow
+  // with its evaluations.
+  std::vector<long> batches_of_size() const {
     std::lock_guard lock(mutex_);
-    return batch_sizes_;
+    return batches_of_size_;
   }
 
   const Backend& backend() const { return backend_; }
@@ -117,7 +120,7 @@ class BatchQueue {
         const std::size_t n = std::min(queue_.size(), static_cast<std::size_t>(config_.max_batch));
         batch.assign(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
         queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
-        batch_sizes_.push_back(static_cast<int>(n));
+        ++batches_of_size_[n];
       }
       for (std::size_t i = 0; i < batch.size(); ++i)
         std::copy_n(batch[i]->input, in, inputs_.data() + i * in);
@@ -141,7 +144,7 @@ class BatchQueue {
   std::condition_variable cv_;       // the batcher waits for requests
   std::condition_variable done_cv_;  // callers wait for their answers
   std::deque<Request*> queue_;
-  std::vector<int> batch_sizes_;
+  std::vector<long> batches_of_size_;
   bool stop_ = false;
   std::vector<float> inputs_, logits_, values_;
   std::thread thread_;

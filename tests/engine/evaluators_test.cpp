@@ -137,14 +137,18 @@ TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {
       });
     for (auto& c : callers) c.join();
     EXPECT_EQ(wrong.load(), 0);
-    const auto sizes = queue->batch_sizes();
-    int total = 0;
-    for (int n : sizes) total += n;
+    const auto counts = queue->batches_of_size();
+    ASSERT_EQ(counts.size(), static_cast<std::size_t>(batch) + 1);  // no batch above `batch`
+    EXPECT_EQ(counts[0], 0);
+    long total = 0, batched = 0;
+    for (std::size_t n = 1; n < counts.size(); ++n) {
+      total += static_cast<long>(n) * counts[n];
+      if (n > 1) batched += counts[n];
+    }
     EXPECT_EQ(total, 800);
     if (batch > 1) {
-      EXPECT_GT(*std::max_element(sizes.begin(), sizes.end()), 1) << "no batching";
+      EXPECT_GT(batched, 0) << "no batching";
     }
-    EXPECT_LE(*std::max_element(sizes.begin(), sizes.end()), batch);
     EXPECT_LE(net.largest, batch);
   }
 }

@@ -67,8 +67,10 @@ TEST(NetEvaluator, BatchedAnswersAreTheNetsOwnFromManyThreads) {
     });
   for (auto& th : threads) th.join();
   EXPECT_EQ(mismatches.load(), 0);
-  const auto sizes = queue->batch_sizes();
-  EXPECT_GT(*std::max_element(sizes.begin(), sizes.end()), 1);  // callers were batched
+  const auto counts = queue->batches_of_size();
+  long shared = 0;  // batches of more than one caller
+  for (std::size_t n = 2; n < counts.size(); ++n) shared += counts[n];
+  EXPECT_GT(shared, 0);
 }
 
 TEST(NetEvaluator, PuctWithATrainedNetPlaysOptimalTicTacToe) {

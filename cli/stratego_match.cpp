@@ -65,7 +65,9 @@ class Seat {
 // exploration; isnet: c_puct), opponent (sighted or blind: whether
 // SO-ISMCTS's opponent chooses knowing the piece it moves), stillness and
 // model (isnet and net: the weight file), lambda (isnet: the share of a
-// rollout in a leaf's value), explore (ismcts, isnet: the first plies whose
+// rollout in a leaf's value), fpu (isnet: an untried move's value below its
+// parent's), odeals (isnet: the deals an opponent's node is evaluated on
+// before it grows), explore (ismcts, isnet: the first plies whose
 // move is drawn by the root visits) and noise (isnet: the root's Dirichlet
 // share), the last two for self-play, and belief (pimc, ismcts, isnet: a
 // conduct belief's table, `arbor belief-train`).
@@ -114,6 +116,12 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
           s.lambda = real_number(value);
           if (!(s.lambda >= 0 && s.lambda <= 1))
             throw ConfigError("bot '" + spec + "': lambda is a number in [0, 1]");
+        } else if (key == "fpu") {
+          s.fpu_reduction = real_number(value);
+          if (!(s.fpu_reduction >= 0 && s.fpu_reduction <= 2))
+            throw ConfigError("bot '" + spec + "': fpu is a number in [0, 2]");
+        } else if (key == "odeals") {
+          s.opponent_deals = positive_number(spec, key, value);
         } else if (key == "model") {
           if (value.empty()) throw ConfigError("bot '" + spec + "': model is a weight file");
           s.model = value;
@@ -132,7 +140,7 @@ StrategoBotSettings bot_of(const std::string& spec, int playouts, std::uint64_t 
         } else {
           throw ConfigError("bot '" + spec + "': no option '" + key +
                             "' (playouts, ms, deals, depth, rollout, c, opponent, stillness, "
-                            "model, lambda, belief, explore, noise)");
+                            "model, lambda, fpu, odeals, belief, explore, noise)");
         }
         start = comma + 1;
       }

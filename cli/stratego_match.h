@@ -11,8 +11,8 @@ struct StrategoMatchConfig {
   // "random", "greedy", "pimc", "ismcts", "isnet", "net" or "oracle" (UCT
   // that sees the true state: the bound), optionally ":PLAYOUTS" or
   // ":key=value,..." (playouts, ms, deals, depth, rollout=captures|random,
-  // c, opponent=sighted|blind, stillness, model, lambda, belief, explore,
-  // noise)
+  // c, opponent=sighted|blind, stillness, model, lambda, fpu, odeals,
+  // belief, explore, noise)
   std::string a, b;
   int games = 200;
   int playouts = 2000;

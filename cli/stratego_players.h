@@ -48,6 +48,11 @@ struct StrategoBotSettings {
   // isnet: a leaf's value mixes the net's v with a cut-off rollout's z by
   // lambda, as AlphaGo did: (1 - lambda) v + lambda z; 0: the net alone.
   double lambda = 0;
+  // isnet: an untried move's value below its parent's (for the player
+  // choosing), and the deals a node of the opponent's is evaluated on
+  // before the tree grows below it (engine/is_puct.h).
+  double fpu_reduction = 0.2;
+  int opponent_deals = 1;
   bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
   // Self-play's exploration (ismcts, isnet): in the game's first
   // `explore_plies` plies the move is drawn in proportion to the root
@@ -261,10 +266,11 @@ class NetStrategoBot final : public StrategoBot {
         net_(std::make_unique<LoadedNetForSearch<stratego::State>>(s.model, stratego::State{},
                                                                    "bot " + s.kind + ": model")),
         search_(Leaf{net_->evaluator(), static_cast<float>(s.lambda), StrategoRollout{rollouts(s)}},
-                s.c_uct > 0 ? s.c_uct : kIsPuctExploration),
+                s.c_uct > 0 ? s.c_uct : kIsPuctExploration, s.fpu_reduction),
         searches_(search),
         deals_(s) {
     search_.set_root_noise(static_cast<float>(s.root_noise));
+    search_.set_opponent_deals(s.opponent_deals);
   }
   Action choose(const stratego::Observation& obs) override {
     deals_.observe(obs);

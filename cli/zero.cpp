@@ -42,7 +42,7 @@ struct ZeroConfig {
   std::string init_model;  // empty: generation 0 has fresh weights
   bool aux_heads = false;  // generation 0 of a new run gets ownership and score heads
   int global_pool = 0;     // the nets pool globally every this many blocks (0: as they are)
-  std::string features;    // Go: the feature set the nets read (empty: as they are)
+  std::string features;    // Go, Stratego: the feature set the nets read (empty: as they are)
   std::int64_t seed = 1;
   // self-play
   int games = 20;
@@ -198,10 +198,14 @@ int planes_of_features(const ZeroConfig& c, const S& start) {
       throw ConfigError("features: '" + c.features +
                         "' is not one of alphazero, alphazero-liberties, alphazero-ladders");
     return go::feature_planes(*f);
+  } else if constexpr (std::is_same_v<S, stratego::State>) {
+    if (const int planes = stratego::State::feature_planes(c.features)) return planes;
+    throw ConfigError("features: '" + c.features +
+                      "' is not one of observation, observation-flags");
   } else {
     (void)start;
-    throw ConfigError("features: only Go has feature sets (this run is " + std::string(S::kName) +
-                      ")");
+    throw ConfigError("features: only Go and Stratego have feature sets (this run is " +
+                      std::string(S::kName) + ")");
   }
 }
 
@@ -210,12 +214,16 @@ Growth growth_for(const ZeroConfig& c, const S& start, const nn::NetConfig& net)
   Growth g;
   if (const int planes = planes_of_features(c, start); planes && planes != net.input_planes) {
     // Only a set that keeps the net's planes first can be grown into (the
-    // AlphaZero planes into those and liberties, and those into ladders).
+    // AlphaZero planes into those and liberties, and those into ladders;
+    // Stratego's observation into it and the Flag squares).
     bool grows = false;
     if constexpr (std::is_same_v<S, go::State>) {
       const auto from = go::features_for_planes(net.input_planes);
       const auto to = go::features_for_planes(planes);
       grows = from && to && go::features_extend(*to, *from);
+    } else if constexpr (std::is_same_v<S, stratego::State>) {
+      grows = net.input_planes == stratego::State::kPlanes &&
+              planes == stratego::State::kPlanesWithFlags;
     }
     if (!grows)
       throw ConfigError("features: a net of " + std::to_string(net.input_planes) +
@@ -595,6 +603,12 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
     opts->add("init-model", &cfg->init_model,
               "Weight file copied as generation 0 when the store has none (training goes on "
               "from a shipped net)");
+    opts->add("features", &cfg->features,
+              "The input feature set of the net trained (Go: alphazero, alphazero-liberties, "
+              "alphazero-ladders; Stratego: observation, 32 planes, or observation-flags, 34, "
+              "those and the squares a guarded setup can hide each Flag on): a net that reads a "
+              "narrower set is first grown into it (zero weights on the new planes: the same "
+              "play until training moves them)");
   }
   if (phases & 4) add_gate(*opts, *cfg, (phases & 1) == 0);
   if (phases == 7) {

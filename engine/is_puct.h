@@ -42,6 +42,14 @@ requires(E::kGivesPriors) class IsPuct {
     noise_alpha_ = alpha;
   }
 
+  // A node where the searcher's opponent moves is evaluated on each of its
+  // first `deals` visits, each on that iteration's deal, before the tree
+  // grows below it: its priors are the mean of these evaluations, its
+  // value their mean and then its children's. (The opponent's planes, its
+  // own pieces' ranks, change with the deal; the searcher's do not, so
+  // its nodes are evaluated once.) 1: every node once.
+  void set_opponent_deals(int deals) { opponent_deals_ = std::max(1, deals); }
+
   // The most visited root move after `iterations` deals (at least one;
   // with `seconds` above 0, as many as fit in that time).
   Action search(const Deal<S>& deal, int iterations, Rng& rng, double seconds = 0) {
@@ -50,8 +58,10 @@ requires(E::kGivesPriors) class IsPuct {
     std::vector<float> priors;
     std::vector<int> path;
     const SearchBudget budget(iterations, seconds);
+    int searcher = -1;
     for (int it = 0; budget.allows(it); ++it) {
       S s = deal(rng);
+      if (searcher < 0) searcher = s.to_move();
       int index = 0;
       path.assign(1, 0);
       Returns value{};
@@ -62,12 +72,10 @@ requires(E::kGivesPriors) class IsPuct {
         }
         s.legal_actions(legal);
         Node& node = nodes_[static_cast<std::size_t>(index)];
-        if (!node.evaluated) {
+        if (node.evaluations < (s.to_move() == searcher ? 1 : opponent_deals_)) {
           priors.resize(legal.size());
           value = evaluator_.evaluate(s, legal, priors, rng);
-          node.evaluated = true;
-          for (std::size_t i = 0; i < legal.size(); ++i)
-            node.priors.push_back({legal[i], priors[i]});
+          add_priors(node, legal, priors);
           if (index == 0) add_root_noise(node, rng);
           break;
         }
@@ -113,10 +121,34 @@ requires(E::kGivesPriors) class IsPuct {
     int mover = -1;                 // who chose this node's action (-1: the root, an outcome)
     int visits = 0, available = 1;  // availability: the choices it was legal in
     std::array<double, 2> sum{};    // both players' returns over the visits
-    bool evaluated = false;
+    int evaluations = 0;
     std::vector<int> children;
-    std::vector<std::pair<Action, float>> priors;  // from the node's first evaluation
+    // Each action's mean prior over the evaluations whose deal allowed it.
+    struct Prior {
+      Action action;
+      float p;
+      int deals;
+    };
+    std::vector<Prior> priors;
   };
+
+  static void add_priors(Node& node, const ActionList& legal, const std::vector<float>& priors) {
+    if (node.evaluations++ == 0) {
+      for (std::size_t i = 0; i < legal.size(); ++i)
+        node.priors.push_back({legal[i], priors[i], 1});
+      return;
+    }
+    for (std::size_t i = 0; i < legal.size(); ++i) {
+      auto it = std::find_if(node.priors.begin(), node.priors.end(),
+                             [&](const typename Node::Prior& q) { return q.action == legal[i]; });
+      if (it == node.priors.end()) {
+        node.priors.push_back({legal[i], priors[i], 1});
+      } else {
+        ++it->deals;
+        it->p += (priors[i] - it->p) / static_cast<float>(it->deals);
+      }
+    }
+  }
 
   // The root's moves are the same in every deal (the searcher's pieces are
   // its own), so its first evaluation's priors are all it will use.
@@ -130,15 +162,15 @@ requires(E::kGivesPriors) class IsPuct {
     for (float& x : noise) total += (x = gamma(rng));
     if (!(total > 0)) return;
     for (std::size_t i = 0; i < noise.size(); ++i)
-      root.priors[i].second =
-          (1 - noise_epsilon_) * root.priors[i].second + noise_epsilon_ * noise[i] / total;
+      root.priors[i].p =
+          (1 - noise_epsilon_) * root.priors[i].p + noise_epsilon_ * noise[i] / total;
   }
 
   float prior_of(const Node& node, Action a, std::size_t legal) const {
-    for (const auto& [b, p] : node.priors)
-      if (b == a) return p;
-    // Legal in this deal but not in the first (an opponent's piece dealt
-    // another rank): a uniform share.
+    for (const auto& q : node.priors)
+      if (q.action == a) return q.p;
+    // Legal in this deal but in none evaluated here (an opponent's piece
+    // dealt another rank): a uniform share.
     return 1.0f / static_cast<float>(legal);
   }
 
@@ -181,6 +213,7 @@ requires(E::kGivesPriors) class IsPuct {
   E evaluator_;
   double c_puct_, fpu_reduction_;
   float noise_epsilon_ = 0, noise_alpha_ = 0;
+  int opponent_deals_ = 1;
   std::vector<Node> nodes_;
 };
 

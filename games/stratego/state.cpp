@@ -445,9 +445,17 @@ State State::with_hidden_ranks(const Observation& obs, const std::array<Rank, kC
 }
 
 bool State::guarded_flag_square(const Observation& obs, int cell) {
-  const int enemy = 1 - obs.player;
-  const int back = enemy == 0 ? 0 : kSize - 1, front = enemy == 0 ? 1 : kSize - 2;
-  return cell / kSize == back && (obs.setup_cells >> (front * kSize + cell % kSize) & 1);
+  return guarded_flag_square(1 - obs.player, obs.setup_cells, cell);
+}
+bool State::guarded_flag_square(int owner, std::uint64_t setup_cells, int cell) {
+  const int back = owner == 0 ? 0 : kSize - 1, front = owner == 0 ? 1 : kSize - 2;
+  return cell / kSize == back && (setup_cells >> (front * kSize + cell % kSize) & 1);
+}
+
+int State::feature_planes(std::string_view name) {
+  if (name == "observation") return kPlanes;
+  if (name == "observation-flags") return kPlanesWithFlags;
+  return 0;
 }
 
 State State::deal(const Observation& obs, Rng& rng, Setups prior,
@@ -555,8 +563,9 @@ Rank rank_of_index(int i) {
 
 // Everything comes from the mover's observation, never from the true
 // state, so a net sees exactly what the player sees.
-void State::encode(std::span<float> planes) const {
-  ARBOR_CHECK_EQ(planes.size(), static_cast<std::size_t>(kPlanes * kCells));
+void State::encode_as(int count, std::span<float> planes) const {
+  ARBOR_CHECK(encodes(count));
+  ARBOR_CHECK_EQ(planes.size(), static_cast<std::size_t>(count * kCells));
   std::fill(planes.begin(), planes.end(), 0.0f);
   const int me = to_move_, them = 1 - to_move_;
   const Observation o = observation(me);
@@ -602,6 +611,15 @@ void State::encode(std::span<float> planes) const {
     fill(22 + static_cast<int>(k), static_cast<float>(hidden[k]) / static_cast<float>(army[k]));
   if (me == 0) fill(30, 1.0f);
   fill(31, static_cast<float>(o.ply) / static_cast<float>(kMaxPlies));
+  if (count == kPlanes) return;
+  for (int c = 0; c < kCells; ++c) {
+    const Piece& p = o.cells[static_cast<std::size_t>(c)];
+    if (p.owner == them && p.rank == kNoRank && !p.moved &&
+        guarded_flag_square(them, o.setup_cells, c))
+      set(32, c);
+    if (p.owner == me && !p.revealed && !p.moved && guarded_flag_square(me, o.setup_cells, c))
+      set(33, c);
+  }
 }
 
 double State::material(int player) const {

@@ -126,10 +126,20 @@ class State {
   // seen move (17), the last move of the mover (18 from, 19 to) and of the
   // enemy (20, 21), the share of each enemy rank still unseen (22-28, in
   // the order of 0-6, constant planes), the lakes (29), Red to move (30),
-  // the ply over the 200-ply limit (31).
-  static constexpr int kPlanes = 32;
+  // the ply over the 200-ply limit (31). A wider set adds where a guarded
+  // setup can hide each Flag, which those cannot say once the pieces that
+  // stood in front have moved away: the enemy's unknown, never-moved
+  // pieces on such squares (32), and the mover's own pieces the enemy could
+  // take for the Flag by the same rule, unseen and never moved (33).
+  static constexpr int kPlanes = 32, kPlanesWithFlags = 34;
   PlaneShape plane_shape() const { return {kPlanes, kSize, kSize}; }
-  void encode(std::span<float> planes) const;
+  void encode(std::span<float> planes) const { encode_as(kPlanes, planes); }
+  // Both sets, for nets of either (games/game.h).
+  bool encodes(int planes) const { return planes == kPlanes || planes == kPlanesWithFlags; }
+  void encode_as(int planes, std::span<float> out) const;
+  // The sets' names for training (`--features`): "observation" (32),
+  // "observation-flags" (34); 0 for another name.
+  static int feature_planes(std::string_view name);
 
   // The board's one symmetry: the left-right mirror (the lakes and the
   // rules are the same from either side; the rows are not, each army
@@ -153,6 +163,8 @@ class State {
   // Whether a guarded setup can have put the enemy's Flag on `cell` (of the
   // observer's enemy): its back row, with a piece in front at the start.
   static bool guarded_flag_square(const Observation& obs, int cell);
+  // The same for `owner`'s Flag, from the squares occupied at the start.
+  static bool guarded_flag_square(int owner, std::uint64_t setup_cells, int cell);
 
   // The state of the observation with each unknown enemy piece given the
   // rank `ranks` holds for its square (a belief's deal; the caller keeps

@@ -436,6 +436,62 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
 
 // The shipped net (models/stratego-isnet.arbnn) loads as Stratego's and,
 // searched or alone, beats a random player in seat-swapped pairs.
+// A net of the 32 observation planes grows into the set with the Flag
+// squares: zero weights on the two new planes, so the same answers on every
+// position, and `arbor train --features observation-flags` trains it so.
+TEST(StrategoLearning, ANetOfTheObservationGrowsIntoTheFlagSquaresAndAnswersAlike) {
+  nn::PolicyValueNet<float> narrow = stratego_net(2, 5);
+  const auto wide = nn::with_input_planes(narrow, State::kPlanesWithFlags);
+  ASSERT_EQ(wide->config().input_planes, State::kPlanesWithFlags);
+  const std::vector<State> boards = positions(State::Setups::kGuarded);
+  ASSERT_GE(boards.size(), 4u);
+  const auto n = static_cast<int>(boards.size());
+  const auto answers = [&](nn::PolicyValueNet<float>& net) {
+    const int planes = net.config().input_planes;
+    const auto width = static_cast<std::size_t>(planes * stratego::kCells);
+    nn::Buffer<float> in(static_cast<std::size_t>(n) * width);
+    for (std::size_t i = 0; i < boards.size(); ++i)
+      boards[i].encode_as(planes, std::span<float>(in.data() + i * width, width));
+    nn::Buffer<float> logits(static_cast<std::size_t>(n * net.config().num_actions)), values(n);
+    net.forward(in, n, logits, values, false);
+    std::vector<float> out(logits.begin(), logits.end());
+    out.insert(out.end(), values.begin(), values.end());
+    return out;
+  };
+  const std::vector<float> before = answers(narrow), after = answers(*wide);
+  ASSERT_EQ(before.size(), after.size());
+  for (std::size_t i = 0; i < before.size(); ++i) ASSERT_NEAR(before[i], after[i], 1e-5f) << i;
+
+  const testing::TempDir dir;
+  const std::string db = dir.file("stratego.sqlite"), net = dir.file("narrow.arbnn");
+  nn::save_net(net, narrow, tag_of(State{}));
+  run_stratego_match({"ismcts:40", "ismcts:40", 2, 40, 5, true, db});
+  const auto train = [&](const std::string& features) {
+    return testing::run_process({ARBOR_BINARY, "train", "--game", "stratego", "--db", db,
+                                 "--init-model", net, "--features", features, "--steps", "2",
+                                 "--batch", "8"});
+  };
+  const auto grown = train("observation-flags");
+  ASSERT_EQ(grown.exit_code, 0) << grown.err;
+  const auto store = selfplay::open_store(db);
+  const auto models = store->models("zero");
+  // Generation 0 is the given net grown, generation 1 its training.
+  ASSERT_EQ(models.size(), 2u);
+  for (const auto& m : models) {
+    EXPECT_EQ(nn::load_net(m.path).net->config().input_planes, State::kPlanesWithFlags)
+        << "generation " << m.generation;
+    if (m.generation == 0) {
+      EXPECT_NE(m.metrics.find("input_planes=34 added"), std::string::npos) << m.metrics;
+    }
+  }
+  // A net cannot shrink back, and another set's name is refused.
+  for (const std::string bad : {"observation", "alphazero"}) {
+    const auto refused = train(bad);
+    EXPECT_NE(refused.exit_code, 0) << bad;
+    EXPECT_NE(refused.err.find("features"), std::string::npos) << refused.err;
+  }
+}
+
 TEST(StrategoBots, TheShippedNetBeatsRandom) {
   const std::string model = std::string(ARBOR_MODELS_DIR) + "/stratego-isnet.arbnn";
   // The sanitizer (Debug) build plays the code paths; the Release build

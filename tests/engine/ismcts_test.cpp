@@ -185,6 +185,7 @@ class CallGame {
   std::string action_to_string(Action a) const { return std::to_string(a); }
   std::optional<Action> parse_action(std::string_view) const { return std::nullopt; }
   std::string to_string() const { return std::to_string(moves_.size()); }
+  bool high_card() const { return card_ == 0; }
 
  private:
   int card_ = 0;
@@ -222,6 +223,49 @@ TEST(IsPuct, WithUniformPriorsItsOpponentIsBlindToItsCardAndBoldLooksBetter) {
     const Deal<CallGame> deal = [](Rng& r) { return CallGame{}.sample_state(0, r); };
     EXPECT_EQ(search.search(deal, 4000, rng), CallGame::kBold) << "seed " << seed;
     EXPECT_NEAR(search.root_value(0), 0.2, 0.06) << "seed " << seed;
+  }
+}
+
+// An evaluator that sees what the opponent sees: at the opponent's node it
+// calls on a high card and waits on a low one (its priors say so), and its
+// value is that reply's result.
+struct SightedCallEvaluator {
+  static constexpr bool kGivesPriors = true;
+  Returns evaluate(const CallGame& s, const ActionList& actions, std::span<float> priors, Rng&) {
+    if (s.to_move() == 0) {
+      for (float& p : priors) p = 1.0f / static_cast<float>(actions.size());
+      return kDraw;
+    }
+    for (std::size_t i = 0; i < actions.size(); ++i)
+      priors[i] = (actions[i] == CallGame::kCall) == s.high_card() ? 0.9f : 0.1f;
+    const float v = s.high_card() ? -1.0f : 0.2f;
+    return {v, -v};
+  }
+};
+
+// Evaluated on one deal, the opponent's node grows into the searcher's
+// information set, where the opponent cannot see its card: it waits and
+// bold looks worth +0.2. Evaluated on every deal that reaches it, the node
+// is valued as the sighted evaluator sees each deal: bold is worth
+// 0.25 * -1 + 0.75 * 0.2 = -0.1, and safe (0) is the move.
+TEST(IsPuct, AnOpponentNodeEvaluatedOnManyDealsIsValuedAsItsEvaluatorSeesThem) {
+  const Deal<CallGame> deal = [](Rng& r) { return CallGame{}.sample_state(0, r); };
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    IsPuct<CallGame, SightedCallEvaluator> once(SightedCallEvaluator{});
+    EXPECT_EQ(once.search(deal, 4000, rng), CallGame::kBold) << "seed " << seed;
+    EXPECT_NEAR(once.root_value(0), 0.2, 0.06) << "seed " << seed;
+
+    IsPuct<CallGame, SightedCallEvaluator> every(SightedCallEvaluator{});
+    every.set_opponent_deals(4000);
+    EXPECT_EQ(every.search(deal, 4000, rng), CallGame::kSafe) << "seed " << seed;
+    int bold = 0;
+    for (const auto& [a, n] : every.root_visits())
+      if (a == CallGame::kBold) bold = n;
+    EXPECT_GT(bold, 0);
+    EXPECT_NEAR(every.root_value(0), 0.0, 0.06) << "seed " << seed;
+    // Nothing grew below the opponent's node: the root, safe's and bold's.
+    EXPECT_EQ(every.nodes(), 3u);
   }
 }
 

@@ -418,7 +418,7 @@ TEST(Loop, AResumedRunGrowsIntoTheLibertyFeaturesAndItsNetPlays) {
                                          "--game", "tictactoe", "--iterations", "1", "--games", "2",
                                          "--features", "alphazero-liberties"});
   EXPECT_EQ(ttt.exit_code, 2);
-  EXPECT_NE(ttt.err.find("only Go has feature sets"), std::string::npos) << ttt.err;
+  EXPECT_NE(ttt.err.find("only Go and Stratego have feature sets"), std::string::npos) << ttt.err;
 
   const auto gtp = testing::run_process(
       {ARBOR_BINARY, "gtp", "--model", models[3].path, "--playouts", "20", "--threads", "1"},

@@ -396,17 +396,21 @@ Marginals expect_deals_follow(const Observation& o, const Marginals& exact, std:
   return seen;
 }
 
-// Blue's back row (row 6): a6, b6, d6 had a piece in front at the start,
-// f6 did not; the General has stepped off d5 since, which d6 keeps as
-// guarded. A Scout was lost.
+// The guarded study's board: Blue's front row began on a5, b5 and d5, Red's
+// on a2 and e2, so a guarded setup can have put Blue's Flag on a6, b6 or d6
+// (f6 had no piece in front) and Red's on a1 or e1. A Blue Scout was lost.
+constexpr const char* kGuardedStudyBoard =
+    "bF b2 . bB . bS "
+    "b3 bM . bG . . "
+    ". ~ . . ~ . "
+    ". ~ . . ~ . "
+    "rM . . . rS . "
+    "r2 r3 . . . rF";
+
+// Red's view after the General has stepped off d5, which d6 keeps as
+// guarded.
 Observation guarded_study() {
-  State s = State::from_board(
-      "bF b2 . bB . bS "
-      "b3 bM . bG . . "
-      ". ~ . . ~ . "
-      ". ~ . . ~ . "
-      "rM . . . rS . "
-      "r2 r3 . . . rF");
+  State s = State::from_board(kGuardedStudyBoard);
   s.apply(move(s, "b1-c1"));
   s.apply(move(s, "d5-d4"));
   return s.observation(0);
@@ -474,9 +478,10 @@ TEST(StrategoDeal, WeightsOnTheFixedPiecesFollowTheWeightedMarginals) {
             exact_marginals(o, State::Setups::kGuarded).at(a6).at(kFlag) + 0.1);
 }
 
+// The wider set's planes, whose first 32 are the observation's.
 std::vector<float> planes_of(const State& s) {
-  std::vector<float> planes(static_cast<std::size_t>(State::kPlanes * kCells));
-  s.encode(planes);
+  std::vector<float> planes(static_cast<std::size_t>(State::kPlanesWithFlags * kCells));
+  s.encode_as(State::kPlanesWithFlags, planes);
   return planes;
 }
 
@@ -524,9 +529,46 @@ TEST(StrategoPlanes, AHandSetCombatGivesEachSideWhatItSees) {
   EXPECT_EQ(constant(blue, 31), 1.0f / kMaxPlies);
 }
 
+// On the guarded study's board, as play moves the pieces that stood in front.
+TEST(StrategoPlanes, TheSquaresAGuardedSetupCanHideEachFlagOnOutlastThePiecesInFront) {
+  State s = State::from_board(kGuardedStudyBoard);
+  const int a1 = 0, a6 = 5 * kSize, b6 = a6 + 1, d6 = a6 + 3;
+  const auto check = [&](const std::string& when) {
+    const std::vector<float> planes = planes_of(s);
+    const bool red = s.to_move() == 0;
+    // The enemy's candidates, then the mover's own pieces the enemy could
+    // take for the Flag: Red's Flag on f1 is not one (f2 began empty).
+    const std::vector<int> blue_squares{a6, b6, d6}, red_squares{a1};
+    EXPECT_EQ(cells_on(planes, 32), red ? blue_squares : red_squares) << when;
+    EXPECT_EQ(cells_on(planes, 33), red ? red_squares : blue_squares) << when;
+    // A net of the observation's 32 planes reads the same planes less these.
+    std::vector<float> first(static_cast<std::size_t>(State::kPlanes * kCells));
+    s.encode(first);
+    EXPECT_TRUE(std::equal(first.begin(), first.end(), planes.begin())) << when;
+  };
+  check("at the start, Red to move");
+  s.apply(move(s, "a2-a3"));
+  check("Red's piece in front of a1 gone, Blue to move");
+  s.apply(move(s, "a5-a4"));
+  s.apply(move(s, "b1-c1"));
+  s.apply(move(s, "b5-c5"));
+  s.apply(move(s, "e2-d2"));
+  check("Blue's pieces in front of a6 and b6 gone, Blue to move");
+  // A piece that moves is neither Bomb nor Flag: Red's a1 Scout leaves.
+  s.apply(move(s, "b6-b5"));
+  s.apply(move(s, "a1-a2"));
+  const std::vector<float> blue = planes_of(s);
+  EXPECT_TRUE(cells_on(blue, 32).empty());
+  EXPECT_EQ(cells_on(blue, 33), (std::vector<int>{a6, d6}));  // b6's Scout moved
+  EXPECT_EQ(State::feature_planes("observation"), 32);
+  EXPECT_EQ(State::feature_planes("observation-flags"), 34);
+  EXPECT_EQ(State::feature_planes("ladders"), 0);
+}
+
 // Hidden ranks never reach the planes: every state dealt from the mover's
 // observation (other ranks behind the enemy's unknown pieces) encodes to
-// the same planes as the true state, over positions from random games.
+// the same planes as the true state (both sets: the wider holds the
+// observation's), over positions from random games.
 TEST(StrategoPlanes, DealsOfTheSameObservationEncodeAlike) {
   Rng rng(2024);
   int positions = 0, differing_deals = 0;

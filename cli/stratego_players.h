@@ -51,7 +51,7 @@ struct StrategoBotSettings {
   // isnet: an untried move's value below its parent's (for the player
   // choosing), and the deals a node of the opponent's is evaluated on
   // before the tree grows below it (engine/is_puct.h).
-  double fpu_reduction = 0.2;
+  double fpu_reduction = kIsPuctFpuReduction;
   int opponent_deals = 1;
   bool sighted_opponent = false;  // SO-ISMCTS: the tree's opponent chooses by its moving piece
   // Self-play's exploration (ismcts, isnet): in the game's first

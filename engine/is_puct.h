@@ -26,12 +26,15 @@
 
 namespace arbor {
 
+// An untried action's value below its parent's, when none is given.
+inline constexpr double kIsPuctFpuReduction = 0.2;
+
 template <Game S, class E>
 requires(E::kGivesPriors) class IsPuct {
  public:
   // `c_puct` as in the tree search; an action not yet tried is valued at
   // its parent's value less `fpu_reduction` (for the player choosing).
-  explicit IsPuct(E evaluator, double c_puct = 1.5, double fpu_reduction = 0.2)
+  explicit IsPuct(E evaluator, double c_puct = 1.5, double fpu_reduction = kIsPuctFpuReduction)
       : evaluator_(std::move(evaluator)), c_puct_(c_puct), fpu_reduction_(fpu_reduction) {}
 
   // Self-play's exploration: Dirichlet noise mixed into the root's priors

@@ -568,6 +568,7 @@ void State::encode_as(int count, std::span<float> planes) const {
   ARBOR_CHECK_EQ(planes.size(), static_cast<std::size_t>(count * kCells));
   std::fill(planes.begin(), planes.end(), 0.0f);
   const int me = to_move_, them = 1 - to_move_;
+  const bool flags = count == kPlanesWithFlags;  // planes 32 and 33
   const Observation o = observation(me);
   const auto set = [&](int plane, int cell, float v = 1.0f) {
     planes[static_cast<std::size_t>(plane * kCells + cell)] = v;
@@ -592,11 +593,13 @@ void State::encode_as(int count, std::span<float> planes) const {
       set(rank_index(p.rank), c);
       if (p.revealed) set(16, c);
       if (p.moved) set(17, c);
+      if (flags && !p.revealed && !p.moved && guarded_flag_square(me, o.setup_cells, c)) set(33, c);
     } else if (p.rank != kNoRank) {
       set(7 + rank_index(p.rank), c);
       --hidden[static_cast<std::size_t>(rank_index(p.rank))];
     } else {
       set(p.moved ? 14 : 15, c);
+      if (flags && !p.moved && guarded_flag_square(them, o.setup_cells, c)) set(32, c);
     }
   }
   if (o.last_from[static_cast<std::size_t>(me)] >= 0) {
@@ -611,15 +614,6 @@ void State::encode_as(int count, std::span<float> planes) const {
     fill(22 + static_cast<int>(k), static_cast<float>(hidden[k]) / static_cast<float>(army[k]));
   if (me == 0) fill(30, 1.0f);
   fill(31, static_cast<float>(o.ply) / static_cast<float>(kMaxPlies));
-  if (count == kPlanes) return;
-  for (int c = 0; c < kCells; ++c) {
-    const Piece& p = o.cells[static_cast<std::size_t>(c)];
-    if (p.owner == them && p.rank == kNoRank && !p.moved &&
-        guarded_flag_square(them, o.setup_cells, c))
-      set(32, c);
-    if (p.owner == me && !p.revealed && !p.moved && guarded_flag_square(me, o.setup_cells, c))
-      set(33, c);
-  }
 }
 
 double State::material(int player) const {

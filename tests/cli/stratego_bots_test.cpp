@@ -434,8 +434,6 @@ TEST(StrategoLearning, StoredGamesReplayAndATinyNetFitsTheirTargets) {
   EXPECT_THROW(run_stratego_match(uniform), ConfigError);
 }
 
-// The shipped net (models/stratego-isnet.arbnn) loads as Stratego's and,
-// searched or alone, beats a random player in seat-swapped pairs.
 // A net of the 32 observation planes grows into the set with the Flag
 // squares: zero weights on the two new planes, so the same answers on every
 // position, and `arbor train --features observation-flags` trains it so.
@@ -492,6 +490,8 @@ TEST(StrategoLearning, ANetOfTheObservationGrowsIntoTheFlagSquaresAndAnswersAlik
   }
 }
 
+// The shipped net (models/stratego-isnet.arbnn) loads as Stratego's and,
+// searched or alone, beats a random player in seat-swapped pairs.
 TEST(StrategoBots, TheShippedNetBeatsRandom) {
   const std::string model = std::string(ARBOR_MODELS_DIR) + "/stratego-isnet.arbnn";
   // The sanitizer (Debug) build plays the code paths; the Release build

@@ -138,7 +138,7 @@ TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {
     for (auto& c : callers) c.join();
     EXPECT_EQ(wrong.load(), 0);
     const auto counts = queue->batches_of_size();
-    ASSERT_EQ(counts.size(), static_cast<std::size_t>(batch) + 1);  // no batch above `batch`
+    ASSERT_EQ(counts.size(), static_cast<std::size_t>(batch) + 1);  // a count for each size
     EXPECT_EQ(counts[0], 0);
     long total = 0, batched = 0;
     for (std::size_t n = 1; n < counts.size(); ++n) {

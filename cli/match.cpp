@@ -14,12 +14,14 @@
 #include <memory>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "cli/command.h"
 #include "cli/match_stats.h"
 #include "cli/options.h"
 #include "cli/sprt.h"
 #include "cli/stratego_match.h"
+#include "cli/zero_run.h"
 #include "core/time_control.h"
 #include "games/gomoku/openings.h"
 #include "games/gomoku/state.h"
@@ -27,6 +29,7 @@
 #include "gtp/gtp_client.h"
 #include "gtp/sgf.h"
 #include "selfplay/sqlite.h"
+#include "selfplay/store.h"
 
 namespace arbor::cli {
 
@@ -42,8 +45,8 @@ struct MatchConfig {
   int playouts = 2000;             // stratego: the bots' budget
   std::int64_t seed = 1;           // stratego: setups and bots
   std::string setups = "uniform";  // stratego: uniform or guarded
-  std::string store;               // stratego: the sample store the games are added to
-  std::string worker = "match";    // stratego: the stored games' worker name
+  std::string store;               // stratego, gomoku: the sample store the games are added to
+  std::string worker = "match";    // the stored games' worker name
   int games = 10;
   int first_game = 1;  // number of the first game: a resumed series goes on with new seeds
   int size = 0;        // 0: 9 for Go, 15 for gomoku
@@ -73,6 +76,11 @@ struct GameResult {
   std::string sgf;
   bool counted = false;           // scored on the board, not by resignation or forfeit
   bool scorer_disagreed = false;  // the scorer's winner is not Arbor's count's
+  // Gomoku: every stone in order, the opening's first, and how many of them
+  // the opening placed (the engines chose the rest).
+  std::vector<int> stones;
+  int opening_stones = 0;
+  bool forfeited = false;  // a brain failed or played an illegal move
 };
 
 // Whether the match keeps a clock.
@@ -148,6 +156,7 @@ class Match {
       out.winner = 1 - engine_of_colour[colour];
       out.result = colour == 0 ? "W+F" : "B+F";
       out.reason = (colour == 0 ? "Black " : "White ") + why;
+      out.forfeited = true;
     };
     const bool clocked = has_clock(cfg_);
     const TimeSettings time = time_settings_of(cfg_);
@@ -353,6 +362,7 @@ class GomokuMatch {
       const gomoku::Opening opening = gomoku::opening_of_game(rules, index);
       state = gomoku::state_after(rules, opening);
       opening_label = gomoku::opening_text(rules, opening);
+      out.opening_stones = static_cast<int>(opening.size());
     }
     std::unique_ptr<gtp::GomocupClient> brains[2];  // by colour
     const int engine_of_colour[2] = {a_black ? 0 : 1, a_black ? 1 : 0};
@@ -360,6 +370,7 @@ class GomokuMatch {
       out.winner = 1 - engine_of_colour[colour];
       out.result = colour == 0 ? "W+F" : "B+F";
       out.reason = (colour == 0 ? "Black " : "White ") + why;
+      out.forfeited = true;
     };
     const double timeout = std::max(cfg_.move_timeout, cfg_.timeout_turn_ms / 1000.0 + 1.0);
     for (int c = 0; c < 2 && out.result.empty(); ++c) {
@@ -432,6 +443,7 @@ class GomokuMatch {
       out.winner = w < 0 ? -1 : engine_of_colour[w];
     }
     if (!opening_label.empty()) out.reason += "; opening " + opening_label;
+    out.stones.assign(state.history().begin(), state.history().end());
     std::string sgf_moves;
     for (std::size_t i = 0; i < state.history().size(); ++i) {
       const int a = state.history()[i];
@@ -504,6 +516,27 @@ class ResultStore {
   std::unique_ptr<selfplay::Database> db_;
 };
 
+// A gomoku game as supervised data: a sample for each stone an engine
+// chose, its policy that move alone and its value target the outcome for
+// the mover (the engines' own evaluations are not known to the match).
+selfplay::GameRecord gomoku_record(const GameResult& r, int index, const std::string& worker) {
+  selfplay::GameRecord record;
+  const int winner_colour = r.result.starts_with("B") ? 0 : r.result.starts_with("W") ? 1 : -1;
+  record.moves = r.stones;
+  for (int ply = r.opening_stones; ply < static_cast<int>(r.stones.size()); ++ply) {
+    const int mover = ply % 2;
+    const float z = winner_colour < 0 ? 0.0f : winner_colour == mover ? 1.0f : -1.0f;
+    record.samples.push_back(
+        {ply, {{r.stones[static_cast<std::size_t>(ply)], 1.0f}}, z, mover, 0.0f});
+  }
+  record.seed = static_cast<std::uint64_t>(index);
+  record.worker = worker;
+  record.result = winner_colour < 0 ? 0.0f : winner_colour == 0 ? 1.0f : -1.0f;
+  record.seconds = r.seconds[0] + r.seconds[1];
+  record.source = selfplay::kExpertSource;
+  return record;
+}
+
 int run_match(MatchConfig cfg) {
   if (cfg.game == "stratego") {
     if (cfg.first_game != 1) throw ConfigError("first-game: Stratego series always start at 1");
@@ -513,8 +546,9 @@ int run_match(MatchConfig cfg) {
                         cfg.setups == "guarded", cfg.store, cfg.worker});
     return 0;
   }
-  if (!cfg.store.empty())
-    throw ConfigError("store: only Stratego's matches add their games to a sample store");
+  if (!cfg.store.empty() && cfg.game != "gomoku")
+    throw ConfigError(
+        "store: only Stratego's and gomoku's matches add their games to a sample store");
   if (cfg.size == 0) cfg.size = cfg.game == "gomoku" ? 15 : 9;
   if (cfg.game == "go" && cfg.size > go::kMaxSize)
     throw ConfigError("size: Go boards are at most " + std::to_string(go::kMaxSize));
@@ -530,6 +564,9 @@ int run_match(MatchConfig cfg) {
     throw ConfigError("main-time: the clock is kept for Go (GTP) only; gomoku's is --timeout-turn");
   std::unique_ptr<ResultStore> store;
   if (!cfg.db.empty()) store = std::make_unique<ResultStore>(cfg.db);
+  std::unique_ptr<selfplay::Store> samples;
+  if (!cfg.store.empty()) samples = open_run(cfg.store, GameChoice{"gomoku", cfg.size, cfg.rule});
+  int stored = 0;
   if (!cfg.sgf_dir.empty()) std::filesystem::create_directories(cfg.sgf_dir);
   double elo0 = 0, elo1 = 0;
   const bool sprt = !cfg.sprt.empty();
@@ -567,6 +604,11 @@ int run_match(MatchConfig cfg) {
     if (store)
       store->add(a_black ? cfg.a : cfg.b, a_black ? cfg.b : cfg.a, cfg, r, who,
                  r.seconds[a_black ? 0 : 1], r.seconds[a_black ? 1 : 0]);
+    // A forfeit's result is not the board's: such a game teaches nothing.
+    if (samples && !r.forfeited) {
+      samples->add_game(gomoku_record(r, g, cfg.worker));
+      ++stored;
+    }
     played = g + 1 - first;
     if (sprt) {
       const int wins = a_wins[0] + a_wins[1], losses = b_wins[0] + b_wins[1];
@@ -590,6 +632,7 @@ int run_match(MatchConfig cfg) {
   std::printf("%-8s %8d %10d %10d   %s\n", "b", b_wins[0] + b_wins[1], b_wins[0], b_wins[1],
               cfg.b.c_str());
   std::printf("draws %d\n", draws);
+  if (samples) std::printf("stored %d games in %s\n", stored, cfg.store.c_str());
   if (has_clock(cfg)) std::printf("lost on time: a %d, b %d\n", flag_falls[0], flag_falls[1]);
   if (!cfg.scorer.empty())
     std::printf("scorer: %d of %d counted games scored against Arbor's own count\n", disagreed,
@@ -629,12 +672,13 @@ Command add_match_command(CLI::App& parent) {
                "piece)",
                {"uniform", "guarded"});
   options->add("store", &cfg->store,
-               "Stratego: add every game to this sample store (a SQLite file or postgresql:// "
-               "URI; source stratego, a sample a searching bot's move) for `arbor train --game "
-               "stratego`; guarded setups only");
+               "Add every game to this sample store (a SQLite file or postgresql:// URI) for "
+               "`arbor train`. Stratego: source stratego, a sample a searching bot's move, "
+               "guarded setups only. Gomoku: source expert, a sample each stone an engine chose "
+               "(the played move and the outcome; forfeits are not stored)");
   options->add("worker", &cfg->worker,
-               "Stratego: the worker name the stored games carry (a loop tells its generations "
-               "apart by it)");
+               "The worker name the stored games carry (a loop tells its generations apart by "
+               "it)");
   options->add("size", &cfg->size, "Board size (0: 9 for Go, 15 for gomoku)", 0, gomoku::kMaxSize);
   options->add("rule", &cfg->rule, "Gomoku: five or more wins, or exactly five",
                {"freestyle", "exact"});

@@ -105,11 +105,13 @@ void add_selfplay(Options& o, ZeroConfig& c) {
         "(zero maps: the same play until training moves them); 0: the nets stay as they are",
         0, 64);
   o.add("features", &c.features,
-        "Go: the input feature set of the nets (alphazero: 17 planes of stones and colour; "
+        "The input feature set of the nets (Go: alphazero: 17 planes of stones and colour; "
         "alphazero-liberties: 24, those and chains in atari, of 2 and 3 liberties, and the ko "
         "point; alphazero-ladders: 26, those and the chains a ladder kills and the ataris that "
-        "start one): generation 0 of a new run reads it, and a resumed run whose newest net "
-        "reads a narrower set gets a next generation that is the same net reading the wider "
+        "start one); Stratego: observation or observation-flags; gomoku: stones or threats (those "
+        "and each side's five, four, winning-four and open-three cells): generation 0 of a new "
+        "run reads it, and a resumed run whose newest net reads a narrower set gets a next "
+        "generation that is the same net reading the wider "
         "one (zero weights on the new planes: the same play until training moves them)");
   o.add("games", &c.games, "Self-play games", 1, 10'000'000);
   o.add("threads", &c.threads, "Games at once (one search thread each)", 1, 256);
@@ -202,9 +204,12 @@ int planes_of_features(const ZeroConfig& c, const S& start) {
     if (const int planes = stratego::State::feature_planes(c.features)) return planes;
     throw ConfigError("features: '" + c.features +
                       "' is not one of observation, observation-flags");
+  } else if constexpr (std::is_same_v<S, gomoku::State>) {
+    if (const int planes = gomoku::State::feature_planes(c.features)) return planes;
+    throw ConfigError("features: '" + c.features + "' is not one of stones, threats");
   } else {
     (void)start;
-    throw ConfigError("features: only Go and Stratego have feature sets (this run is " +
+    throw ConfigError("features: only Go, gomoku and Stratego have feature sets (this run is " +
                       std::string(S::kName) + ")");
   }
 }
@@ -215,7 +220,8 @@ Growth growth_for(const ZeroConfig& c, const S& start, const nn::NetConfig& net)
   if (const int planes = planes_of_features(c, start); planes && planes != net.input_planes) {
     // Only a set that keeps the net's planes first can be grown into (the
     // AlphaZero planes into those and liberties, and those into ladders;
-    // Stratego's observation into it and the Flag squares).
+    // Stratego's observation into it and the Flag squares; gomoku's stones
+    // into them and the threats).
     bool grows = false;
     if constexpr (std::is_same_v<S, go::State>) {
       const auto from = go::features_for_planes(net.input_planes);
@@ -224,6 +230,9 @@ Growth growth_for(const ZeroConfig& c, const S& start, const nn::NetConfig& net)
     } else if constexpr (std::is_same_v<S, stratego::State>) {
       grows = net.input_planes == stratego::State::kPlanes &&
               planes == stratego::State::kPlanesWithFlags;
+    } else if constexpr (std::is_same_v<S, gomoku::State>) {
+      grows =
+          net.input_planes == gomoku::State::kPlanes && planes == gomoku::State::kPlanesWithThreats;
     }
     if (!grows)
       throw ConfigError("features: a net of " + std::to_string(net.input_planes) +
@@ -606,8 +615,10 @@ Command make(CLI::App& parent, const char* name, const char* help, int phases) {
     opts->add("features", &cfg->features,
               "The input feature set of the net trained (Go: alphazero, alphazero-liberties, "
               "alphazero-ladders; Stratego: observation, 32 planes, or observation-flags, 34, "
-              "those and the squares a guarded setup can hide each Flag on): a net that reads a "
-              "narrower set is first grown into it (zero weights on the new planes: the same "
+              "those and the squares a guarded setup can hide each Flag on; gomoku: stones, 4, "
+              "or threats, 12, those and where each side makes five, a four, a winning four or an "
+              "open three): a net that reads a narrower set is first grown into it (zero weights "
+              "on the new planes: the same "
               "play until training moves them)");
   }
   if (phases & 4) add_gate(*opts, *cfg, (phases & 1) == 0);

@@ -243,17 +243,35 @@ std::uint64_t State::compute_hash() const {
   return h;
 }
 
-void State::encode(std::span<float> planes) const {
+void State::encode_as(int planes, std::span<float> out) const {
+  ARBOR_CHECK(encodes(planes));
   const int n = num_actions();
-  ARBOR_CHECK_EQ(planes.size(), static_cast<std::size_t>(4 * n));
-  std::fill(planes.begin(), planes.end(), 0.0f);
+  ARBOR_CHECK_EQ(out.size(), static_cast<std::size_t>(planes * n));
+  std::fill(out.begin(), out.end(), 0.0f);
+  const auto at = [&](int plane, int c) -> float& {
+    return out[static_cast<std::size_t>(plane * n + c)];
+  };
   for (int c = 0; c < n; ++c) {
     const int v = cells_[static_cast<std::size_t>(c)];
-    if (v == to_move_ + 1) planes[static_cast<std::size_t>(c)] = 1.0f;
-    if (v == 2 - to_move_) planes[static_cast<std::size_t>(n + c)] = 1.0f;
+    if (v == to_move_ + 1) at(0, c) = 1.0f;
+    if (v == 2 - to_move_) at(1, c) = 1.0f;
   }
-  if (!history_.empty()) planes[static_cast<std::size_t>(2 * n + history_.back())] = 1.0f;
-  if (to_move_ == 0) std::fill(planes.begin() + 3 * n, planes.end(), 1.0f);
+  if (!history_.empty()) at(2, history_.back()) = 1.0f;
+  if (to_move_ == 0) std::fill(out.begin() + 3 * n, out.begin() + 4 * n, 1.0f);
+  if (planes == kPlanes) return;
+  for (int side = 0; side < 2; ++side) {
+    const auto player = static_cast<std::size_t>(side == 0 ? to_move_ : 1 - to_move_);
+    const int first = kPlanes + 4 * side;
+    const CellSet* sets[4] = {&fives_[player], &fours_[player], &wins_[player], &threes_[player]};
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < sets[k]->size(); ++i) at(first + k, (*sets[k])[i]) = 1.0f;
+  }
+}
+
+int State::feature_planes(std::string_view name) {
+  if (name == "stones") return kPlanes;
+  if (name == "threats") return kPlanesWithThreats;
+  return 0;
 }
 
 Action State::symmetry_action(int sym, Action a) const {

@@ -80,10 +80,19 @@ class State : public PerfectInformation<State> {
   std::uint64_t compute_hash() const;
 
   int num_actions() const { return rules_.width * rules_.height; }
-  PlaneShape plane_shape() const { return {4, rules_.height, rules_.width}; }
-  // Planes: the mover's stones, the opponent's, the last move, all ones when
-  // Black is to move.
-  void encode(std::span<float> planes) const;
+  // Two input sets. "stones", the default: the mover's stones, the
+  // opponent's, the last move, all ones when Black is to move. "threats":
+  // those and, for the mover then the opponent, the cells where a stone
+  // makes five, a four, a win next (an open four or two fours) and an open
+  // three: the threat sets the state keeps, so that a net need not learn
+  // to read lines from few games.
+  static constexpr int kPlanes = 4, kPlanesWithThreats = 12;
+  PlaneShape plane_shape() const { return {kPlanes, rules_.height, rules_.width}; }
+  void encode(std::span<float> planes) const { encode_as(kPlanes, planes); }
+  bool encodes(int planes) const { return planes == kPlanes || planes == kPlanesWithThreats; }
+  void encode_as(int planes, std::span<float> out) const;
+  // The planes of a set by name; 0 for a name that is not one.
+  static int feature_planes(std::string_view name);
 
   // 8 on a square board, 1 on a rectangular one.
   int num_symmetries() const { return rules_.width == rules_.height ? 8 : 1; }

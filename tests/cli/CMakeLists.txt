@@ -6,7 +6,7 @@ arbor_test(cli_bench_signature_test bench_signature_test.cpp)
 target_link_libraries(cli_bench_signature_test PRIVATE arbor_cli_lib)
 arbor_test(cli_sprt_test sprt_test.cpp)
 arbor_test(cli_gomoku_test gomoku_cli_test.cpp)
-target_link_libraries(cli_gomoku_test PRIVATE arbor_gtp)
+target_link_libraries(cli_gomoku_test PRIVATE arbor_gtp arbor_selfplay)
 target_compile_definitions(cli_gomoku_test PRIVATE ARBOR_BINARY="$<TARGET_FILE:arbor>"
   ARBOR_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(cli_gomoku_test arbor)

@@ -14,6 +14,7 @@
 
 #include "games/gomoku/state.h"
 #include "gtp/gomocup_client.h"
+#include "selfplay/store.h"
 #include "tests/support/process.h"
 
 namespace arbor {
@@ -116,6 +117,127 @@ TEST(GomokuCli, MatchFromTheOpeningsPlaysEachFromBothSides) {
                                         "gnugo --mode gtp", "--white", "gnugo --mode gtp"});
   EXPECT_EQ(go.exit_code, 2);
   EXPECT_NE(go.err.find("opening sets are gomoku's"), std::string::npos) << go.err;
+}
+
+// A match's games as supervised data (`--store`): every stone an engine
+// chose is a sample whose policy is that stone alone and whose value target
+// is the outcome for its mover; the opening's stones are moves, not
+// samples. The game record is the one the SGF keeps, a forfeit is not
+// stored, and the trainer learns from what was stored.
+TEST(GomokuCli, MatchStoresTheStonesTheEnginesChoseAsSamples) {
+  testing::TempDir dir;
+  const std::string arbor = ARBOR_BINARY;
+  const std::string db = dir.file("m.sqlite");
+  const auto r = testing::run_process({arbor,
+                                       "match",
+                                       "--game",
+                                       "gomoku",
+                                       "--size",
+                                       "9",
+                                       "--games",
+                                       "2",
+                                       "--timeout-turn",
+                                       "100",
+                                       "--openings",
+                                       "renju26",
+                                       "--sgf-dir",
+                                       dir.file("sgf"),
+                                       "--store",
+                                       db,
+                                       "--worker",
+                                       "pair",
+                                       "--black",
+                                       arbor + " gomocup --seed {game}",
+                                       "--white",
+                                       arbor + " gomocup --engine random --seed {game}"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("stored 2 games in " + db), std::string::npos) << r.out;
+  auto store = selfplay::open_store(db);
+  ASSERT_TRUE(store->run());
+  EXPECT_EQ(store->run()->game, "gomoku");
+  EXPECT_EQ(store->run()->rules, "size=9 rule=freestyle");
+  EXPECT_EQ(store->game_count(selfplay::kExpertSource), 2);
+  const auto games = store->games_after(0, 10);
+  ASSERT_EQ(games.size(), 2u);
+  std::int64_t samples = 0;
+  for (std::size_t g = 0; g < games.size(); ++g) {
+    const selfplay::GameRecord& game = games[g].second;
+    EXPECT_EQ(game.worker, "pair");
+    std::ifstream in(dir.file("sgf/game-000" + std::to_string(g + 1) + ".sgf"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string sgf_moves;
+    gomoku::State s(gomoku::Rules{9, 9, false, 0});
+    for (std::size_t i = 0; i < game.moves.size(); ++i) {
+      const int a = game.moves[i];
+      sgf_moves += std::string(";") + (i % 2 == 0 ? "B" : "W") + "[" +
+                   static_cast<char>('a' + a % 9) + static_cast<char>('a' + a / 9) + "]";
+      ASSERT_TRUE(s.is_legal(a));
+      s.apply(a);
+    }
+    EXPECT_NE(text.str().find(sgf_moves + ")"), std::string::npos) << text.str();
+    ASSERT_TRUE(s.is_terminal());
+    ASSERT_GE(s.winner(), 0) << "a full 9x9 board against random play";
+    EXPECT_EQ(game.result, s.winner() == 0 ? 1.0f : -1.0f);
+    ASSERT_EQ(game.samples.size(), game.moves.size() - 3);
+    for (std::size_t i = 0; i < game.samples.size(); ++i) {
+      const selfplay::SampleRecord& sample = game.samples[i];
+      EXPECT_EQ(sample.ply, static_cast<int>(i) + 3);
+      EXPECT_EQ(sample.to_move, sample.ply % 2);
+      ASSERT_EQ(sample.policy.size(), 1u);
+      EXPECT_EQ(sample.policy[0].first, game.moves[static_cast<std::size_t>(sample.ply)]);
+      EXPECT_EQ(sample.policy[0].second, 1.0f);
+      EXPECT_EQ(sample.z, sample.to_move == s.winner() ? 1.0f : -1.0f);
+    }
+    samples += static_cast<std::int64_t>(game.samples.size());
+  }
+  EXPECT_EQ(store->sample_count(), samples);
+  store.reset();
+
+  // A forfeit's result is not the board's: nothing is added.
+  const auto bad = testing::run_process({arbor, "match", "--game", "gomoku", "--size", "9",
+                                         "--games", "1", "--store", db, "--black",
+                                         "/nonexistent/pbrain-x", "--white", arbor + " gomocup"});
+  EXPECT_EQ(bad.exit_code, 0) << bad.err;
+  EXPECT_NE(bad.out.find("stored 0 games"), std::string::npos) << bad.out;
+  // The store is a run of its rules; Go's matches store nothing.
+  const auto other =
+      testing::run_process({arbor, "match", "--game", "gomoku", "--games", "1", "--store", db,
+                            "--black", arbor + " gomocup", "--white", arbor + " gomocup"});
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("is a run of 'gomoku size=9 rule=freestyle'"), std::string::npos)
+      << other.err;
+  const auto go = testing::run_process({arbor, "match", "--store", db, "--black",
+                                        "gnugo --mode gtp", "--white", "gnugo --mode gtp"});
+  EXPECT_EQ(go.exit_code, 2);
+  EXPECT_NE(go.err.find("only Stratego's and gomoku's matches"), std::string::npos) << go.err;
+
+  // The trainer learns from the stored stones; the run's best net (the
+  // first, none being promoted) grows into the threat planes and plays
+  // with them.
+  const auto train = testing::run_process({arbor, "train", "--game", "gomoku", "--size", "9",
+                                           "--db", db, "--steps", "2", "--batch", "8"});
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("m-models/gen-0001.arbnn"))) << train.out;
+  const auto wider =
+      testing::run_process({arbor, "train", "--game", "gomoku", "--size", "9", "--db", db,
+                            "--steps", "2", "--batch", "8", "--features", "threats"});
+  ASSERT_EQ(wider.exit_code, 0) << wider.err;
+  EXPECT_NE(wider.out.find("input_planes=12 added: generation 0 -> 2"), std::string::npos)
+      << wider.out;
+  const std::string grown = dir.file("m-models/gen-0003.arbnn");
+  ASSERT_TRUE(std::filesystem::exists(grown)) << wider.out;
+  const auto duel =
+      testing::run_process({arbor, "duel", "--game", "gomoku", "--size", "9", "--games", "2",
+                            "--a-engine", "zero", "--a-model", grown, "--a-playouts", "30"});
+  EXPECT_EQ(duel.exit_code, 0) << duel.err;
+  EXPECT_NE(duel.out.find("a (zero) against b (random)"), std::string::npos) << duel.out;
+  const auto unknown =
+      testing::run_process({arbor, "train", "--game", "gomoku", "--size", "9", "--db", db,
+                            "--steps", "1", "--features", "observation"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("'observation' is not one of stones, threats"), std::string::npos)
+      << unknown.err;
 }
 
 TEST(GomokuCli, DuelAndPlayKnowGomoku) {

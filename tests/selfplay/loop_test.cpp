@@ -409,7 +409,7 @@ TEST(Loop, AResumedRunGrowsIntoTheLibertyFeaturesAndItsNetPlays) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.find("added: generation"), std::string::npos) << r.out;
   EXPECT_EQ(open_store(db, false)->models().size(), 5u);
-  // A 24-plane net does not shrink back; only Go has feature sets.
+  // A 24-plane net does not shrink back; tic-tac-toe has no feature sets.
   r = loop({"--features", "alphazero"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("a net of 24 input planes cannot grow into 'alphazero'"), std::string::npos)
@@ -418,7 +418,8 @@ TEST(Loop, AResumedRunGrowsIntoTheLibertyFeaturesAndItsNetPlays) {
                                          "--game", "tictactoe", "--iterations", "1", "--games", "2",
                                          "--features", "alphazero-liberties"});
   EXPECT_EQ(ttt.exit_code, 2);
-  EXPECT_NE(ttt.err.find("only Go and Stratego have feature sets"), std::string::npos) << ttt.err;
+  EXPECT_NE(ttt.err.find("only Go, gomoku and Stratego have feature sets"), std::string::npos)
+      << ttt.err;
 
   const auto gtp = testing::run_process(
       {ARBOR_BINARY, "gtp", "--model", models[3].path, "--playouts", "20", "--threads", "1"},

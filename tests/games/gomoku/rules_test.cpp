@@ -3,7 +3,10 @@
 // seeded random games; hand-drawn shapes check the threat classes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "games/gomoku/state.h"
 
@@ -159,6 +162,80 @@ TEST(GomokuRules, ThreatClassesOfHandDrawnShapes) {
   EXPECT_EQ(s.threat_at(*s.parse_action("g8"), 1), Threat::kNone);
   State w = play(Rules{}, {"a1", "h8", "a3", "i8", "a5", "j8", "a7", "k8"});
   EXPECT_EQ(w.threat_at(*w.parse_action("l8"), 1), Threat::kFive);
+}
+
+// The threats feature set: the four stone planes first, then for the mover
+// and then the opponent the cells where a stone makes five, a four, a win
+// next and an open three. Checked by hand on a drawn board, and on random
+// games against what each cell's lines make (threats_at).
+TEST(GomokuRules, ThreatPlanesMarkWhereEachSideMakesFiveFourWinOrOpenThree) {
+  const auto cells_of = [](const std::vector<float>& planes, int plane, const State& st) {
+    std::set<std::string> out;
+    const int n = st.num_actions();
+    for (int c = 0; c < n; ++c)
+      if (planes[static_cast<std::size_t>(plane * n + c)] != 0.0f)
+        out.insert(st.action_to_string(c));
+    return out;
+  };
+  EXPECT_EQ(State::feature_planes("stones"), State::kPlanes);
+  EXPECT_EQ(State::feature_planes("threats"), State::kPlanesWithThreats);
+  EXPECT_EQ(State::feature_planes("liberties"), 0);
+  // Black d8 e8 f8, White a1 a3 a5; Black to move.
+  const State s = play(Rules{}, {"d8", "a1", "e8", "a3", "f8", "a5"});
+  ASSERT_TRUE(s.encodes(12));
+  EXPECT_FALSE(s.encodes(5));
+  std::vector<float> wide(static_cast<std::size_t>(12 * s.num_actions()));
+  s.encode_as(12, wide);
+  using Cells = std::set<std::string>;
+  EXPECT_EQ(cells_of(wide, 0, s), (Cells{"d8", "e8", "f8"}));  // the mover's stones
+  EXPECT_EQ(cells_of(wide, 1, s), (Cells{"a1", "a3", "a5"}));
+  EXPECT_EQ(cells_of(wide, 2, s), (Cells{"a5"}));
+  EXPECT_EQ(cells_of(wide, 3, s).size(), 225u);  // Black to move
+  EXPECT_TRUE(cells_of(wide, 4, s).empty());     // no five to make yet
+  EXPECT_EQ(cells_of(wide, 5, s), (Cells{"b8", "c8", "g8", "h8"}));
+  EXPECT_EQ(cells_of(wide, 6, s), (Cells{"c8", "g8"}));  // _ d e f _ made open
+  EXPECT_TRUE(cells_of(wide, 8, s).empty());
+  EXPECT_EQ(cells_of(wide, 9, s), (Cells{"a2", "a4"}));  // a1 a3 a5 and one: a four
+  EXPECT_TRUE(cells_of(wide, 10, s).empty());
+  std::vector<float> narrow(static_cast<std::size_t>(4 * s.num_actions()));
+  s.encode(narrow);
+  EXPECT_TRUE(std::equal(narrow.begin(), narrow.end(), wide.begin()));
+  // After Black g8 (an open four) White is the mover: the sides swap.
+  State t = s;
+  t.apply(*t.parse_action("g8"));
+  t.encode_as(12, wide);
+  EXPECT_EQ(cells_of(wide, 0, t), (Cells{"a1", "a3", "a5"}));
+  EXPECT_TRUE(cells_of(wide, 3, t).empty());
+  EXPECT_TRUE(cells_of(wide, 4, t).empty());
+  EXPECT_EQ(cells_of(wide, 5, t), (Cells{"a2", "a4"}));
+  EXPECT_EQ(cells_of(wide, 8, t), (Cells{"c8", "h8"}));  // Black's fives to block
+
+  for (const Rules r : {Rules{15, 15, false, 0}, Rules{9, 9, true, 0}}) {
+    for (int g = 0; g < 20; ++g) {
+      Rng rng(static_cast<std::uint64_t>(900 + g));
+      State st(r);
+      wide.assign(static_cast<std::size_t>(12 * st.num_actions()), 0.0f);
+      while (!st.is_terminal()) {
+        st.encode_as(12, wide);
+        const int n = st.num_actions();
+        for (int side = 0; side < 2; ++side) {
+          const int player = side == 0 ? st.to_move() : 1 - st.to_move();
+          for (int c = 0; c < n; ++c) {
+            const bool empty = st.cell(c % r.width, c / r.width) == 0;
+            const CellThreats th = empty ? st.threats_at(c, player) : CellThreats{};
+            const bool want[4] = {th.fives > 0, th.fours > 0, th.wins(), th.open_threes > 0};
+            for (int k = 0; k < 4; ++k)
+              ASSERT_EQ(wide[static_cast<std::size_t>((4 + 4 * side + k) * n + c)] != 0.0f, want[k])
+                  << "plane " << 4 + 4 * side + k << " cell " << st.action_to_string(c) << "\n"
+                  << st.to_string();
+          }
+        }
+        ActionList near;
+        st.candidate_actions(near);
+        st.apply(near[rng.uniform(static_cast<std::uint32_t>(near.size()))]);
+      }
+    }
+  }
 }
 
 TEST(GomokuRules, SearchActionsWinThenBlockThenNearStones) {

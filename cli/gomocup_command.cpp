@@ -1,6 +1,7 @@
-// `arbor gomocup` (also run as `pbrain-arbor`): the Gomocup brain, with PUCT
-// on the threat patterns' priors and threat-aware rollouts choosing the
-// moves (or UCT, --engine uct, or a trained net's PUCT, --engine zero), the
+// `arbor gomocup` (also run as `pbrain-arbor`): the Gomocup brain. By default
+// the shipped net's PUCT on the board it was trained for (15x15 freestyle)
+// and elsewhere PUCT on the threat patterns' priors with threat-aware
+// rollouts (or as --engine says: threats, UCT, a given net's zero), the
 // tree kept between moves, and the manager's time and memory limits obeyed.
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "cli/engine_options.h"
 #include "cli/players.h"
 #include "cli/search_engines.h"
+#include "cli/shipped_models.h"
 #include "engine/search_player.h"
 #include "gtp/gomocup.h"
 
@@ -20,12 +22,35 @@ namespace {
 
 struct GomocupConfig {
   EngineSettings engine;
+  bool engine_given = false;  // --engine named: no shipped net stands in for it
   GomocupConfig() {
     engine.engine = "threats";  // the strongest gomoku engine without a net (README)
     engine.playouts = 0;        // the manager's clock decides
     engine.seconds = 0;
   }
 };
+
+// The 15x15 freestyle net in models/ (tools/gomoku_15x15).
+constexpr const char* kShippedGomoku15Net = "gomoku15-freestyle.arbnn";
+
+// The shipped net for a board, if one was trained for it (models/).
+std::string shipped_net_for(const gomoku::Rules& rules) {
+  if (rules == gomoku::Rules{15, 15, false, 0}) return shipped_model(kShippedGomoku15Net);
+  return {};
+}
+
+// What plays a board: --engine as given; by default the shipped net's
+// search where there is one for the board (models/README.md: stronger
+// than the threats engine there), the threats engine elsewhere.
+EngineSettings settings_for(const GomocupConfig& cfg, const gomoku::Rules& rules) {
+  EngineSettings e = cfg.engine;
+  if (cfg.engine_given) return e;
+  if (const std::string net = shipped_net_for(rules); !net.empty()) {
+    e.engine = "zero";
+    e.model = net;
+  }
+  return e;
+}
 
 // The tree may take half of the manager's memory limit (the rest is the
 // process, the board copies and slack), and at most our own cap.
@@ -50,7 +75,7 @@ class BrainEngine {
     if (!player_ || cap != cap_ || !(rules_ == state.rules())) {
       player_.reset();
       player_ = make_search_engine(
-          cfg_.engine, state,
+          settings_for(cfg_, state.rules()), state,
           [&]<class E>(SearchConfig config, E evaluator, std::shared_ptr<const void> nets) {
             config.max_memory = cap;
             return std::unique_ptr<Search>(
@@ -125,7 +150,10 @@ int run_gomocup(const GomocupConfig& cfg, std::istream& in, std::ostream& out) {
 
 Command add_gomocup_command(CLI::App& parent) {
   CLI::App* app = add_subcommand(
-      parent, "gomocup", "The Gomocup (piskvork) brain protocol for gomoku on stdin/stdout");
+      parent, "gomocup",
+      "The Gomocup (piskvork) brain protocol for gomoku on stdin/stdout (without --engine: the "
+      "shipped net models/gomoku15-freestyle.arbnn on 15x15 freestyle, the threats engine on "
+      "other boards and rules)");
   auto cfg = std::make_shared<GomocupConfig>();
   auto options = std::make_shared<Options>(*app);
   add_engine_options(*options, cfg->engine, "");
@@ -133,6 +161,7 @@ Command add_gomocup_command(CLI::App& parent) {
             options->resolve();
             if (options->print_config_if_requested()) return 0;
             note_given_options(*options, cfg->engine, "");
+            cfg->engine_given = options->given("engine");
             check_plays(cfg->engine, gomoku::State::kName);
             SearchEngines::check_files_given(cfg->engine);
             if (searches_with_nets(cfg->engine)) {

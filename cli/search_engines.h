@@ -4,11 +4,13 @@
 // the SL policy's priors, the value net and rollouts mixed by lambda).
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "cli/engine_options.h"
 #include "cli/options.h"
@@ -23,8 +25,9 @@
 
 namespace arbor::cli {
 
-// A weight file loaded for search: checked against the game, with its
-// inference net and a one-position queue. The evaluators it hands out
+// A weight file loaded for search: checked against the game, with an
+// inference net for each search thread and a one-position queue that lends
+// them out (so threads evaluate at once). The evaluators it hands out
 // share the queue, so a search using them must be destroyed first.
 template <Game S>
 class LoadedNetForSearch {
@@ -33,23 +36,28 @@ class LoadedNetForSearch {
 
   // Throws ConfigError (naming `flag`) when the file is missing, damaged
   // or for another game.
-  LoadedNetForSearch(const std::string& path, const S& example, const std::string& flag) {
+  LoadedNetForSearch(const std::string& path, const S& example, const std::string& flag,
+                     int threads = 1) {
     try {
       loaded_ = nn::load_net(path);
       check_net_for(loaded_, path, example);
     } catch (const nn::NnError& err) {
       throw ConfigError(flag + ": " + err.what());
     }
-    inf_ = std::make_unique<nn::InferenceNet>(*loaded_.net, 1);
+    std::vector<nn::InferenceNet*> copies;
+    for (int i = 0; i < std::max(threads, 1); ++i) {
+      infs_.push_back(std::make_unique<nn::InferenceNet>(*loaded_.net, 1));
+      copies.push_back(infs_.back().get());
+    }
     queue_ = std::make_shared<BatchQueue<nn::InferenceNet>>(
-        *inf_, BatchingConfig{1, std::chrono::microseconds(0), false});
+        std::move(copies), BatchingConfig{1, std::chrono::microseconds(0), false});
   }
   Eval evaluator() const { return Eval(queue_, true); }
 
  private:
   nn::LoadedNet loaded_;
-  std::unique_ptr<nn::InferenceNet> inf_;
-  std::shared_ptr<BatchQueue<nn::InferenceNet>> queue_;  // destroyed before inf_
+  std::vector<std::unique_ptr<nn::InferenceNet>> infs_;
+  std::shared_ptr<BatchQueue<nn::InferenceNet>> queue_;  // destroyed before infs_
 };
 
 // AlphaGo-style search: PUCT with priors from the SL policy net (--model),
@@ -69,8 +77,8 @@ template <Game S>
 class AlphaGoNets {
  public:
   AlphaGoNets(const EngineSettings& e, const S& example)
-      : lambda_(static_cast<float>(e.lambda)), prior_(e.model, example, "model") {
-    if (e.lambda < 1.0) value_.emplace(e.value_model, example, "value-model");
+      : lambda_(static_cast<float>(e.lambda)), prior_(e.model, example, "model", e.threads) {
+    if (e.lambda < 1.0) value_.emplace(e.value_model, example, "value-model", e.threads);
     if (!e.rollout_model.empty()) {
       try {
         rollout_ = nn::LinearPolicy::load(e.rollout_model, rollout_tag_of(example));
@@ -173,7 +181,7 @@ struct ZeroSearch {
   template <Game S, class Make>
   static SearchMade<Make> build(const EngineSettings& e, const S& example, Make& make) {
     check_files_given(e);
-    auto net = std::make_shared<LoadedNetForSearch<S>>(e.model, example, "model");
+    auto net = std::make_shared<LoadedNetForSearch<S>>(e.model, example, "model", e.threads);
     return make(puct_config_of(e), net->evaluator(), std::shared_ptr<const void>(net));
   }
 };

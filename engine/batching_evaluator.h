@@ -6,9 +6,9 @@
 //   int input_size() const;      floats per position
 //   int num_actions() const;
 //   void evaluate(const float* inputs, int batch, float* policy_logits, float* values);
-// values[i] is from the view of the player to move in position i. The
+// values[i] is from the view of the player to move in position i. A
 // backend is called by one thread at a time: the batcher, or with batches
-// of one each caller in turn, under the queue's lock.
+// of one the caller that holds it (a queue may own several copies).
 //
 // Callers block until their batch is done: the batcher waits for up to
 // max_batch requests, or max_wait after the first, whichever comes first.
@@ -44,8 +44,15 @@ struct BatchingConfig {
 template <class Backend>
 class BatchQueue {
  public:
-  BatchQueue(Backend& backend, const BatchingConfig& config) : backend_(backend), config_(config) {
+  BatchQueue(Backend& backend, const BatchingConfig& config)
+      : BatchQueue(std::vector<Backend*>{&backend}, config) {}
+  // Batches of one on several copies of a net (max_batch 1): each caller
+  // runs a free copy itself, so that search threads evaluate at once
+  // instead of in turn. The first copy stands for all in backend().
+  BatchQueue(std::vector<Backend*> backends, const BatchingConfig& config)
+      : backend_(*backends.at(0)), config_(config), free_(std::move(backends)) {
     ARBOR_CHECK_GE(config_.max_batch, 1);
+    ARBOR_CHECK(config_.max_batch == 1 || free_.size() == 1);
     inputs_.resize(static_cast<std::size_t>(config_.max_batch * backend_.input_size()));
     logits_.resize(static_cast<std::size_t>(config_.max_batch * backend_.num_actions()));
     values_.resize(static_cast<std::size_t>(config_.max_batch));
@@ -70,10 +77,22 @@ class BatchQueue {
   // num_actions() floats. Blocks until evaluated. Thread-safe.
   float evaluate(const float* input, float* logits) {
     if (!thread_.joinable()) {
-      std::lock_guard lock(mutex_);
-      backend_.evaluate(input, 1, logits, values_.data());
-      ++batches_of_size_[1];
-      return values_[0];
+      Backend* backend = nullptr;
+      {
+        std::unique_lock lock(mutex_);
+        free_cv_.wait(lock, [&] { return !free_.empty(); });
+        backend = free_.back();
+        free_.pop_back();
+        ++batches_of_size_[1];
+      }
+      float value = 0;
+      backend->evaluate(input, 1, logits, &value);
+      {
+        std::lock_guard lock(mutex_);
+        free_.push_back(backend);
+      }
+      free_cv_.notify_one();
+      return value;
     }
     Request r{input, logits, 0.0f, false};
     std::unique_lock lock(mutex_);
@@ -143,6 +162,8 @@ class BatchQueue {
   mutable std::mutex mutex_;
   std::condition_variable cv_;       // the batcher waits for requests
   std::condition_variable done_cv_;  // callers wait for their answers
+  std::condition_variable free_cv_;  // batches of one: callers wait for a free copy
+  std::vector<Backend*> free_;       // batches of one: the copies no caller is running
   std::deque<Request*> queue_;
   std::vector<long> batches_of_size_;
   bool stop_ = false;

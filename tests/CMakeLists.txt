@@ -50,6 +50,10 @@ add_test(NAME Tools.GomokuStrengthCheckOnATinyBudget
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/gomoku_strength_tiny.sh)
 set_tests_properties(Tools.GomokuStrengthCheckOnATinyBudget PROPERTIES
   ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>")
+add_test(NAME Tools.Gomoku15NetFromABrainsGamesOnATinyBudget
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/gomoku_15x15_tiny.sh)
+set_tests_properties(Tools.Gomoku15NetFromABrainsGamesOnATinyBudget PROPERTIES
+  ENVIRONMENT "ARBOR=$<TARGET_FILE:arbor>" PASS_REGULAR_EXPRESSION "gomoku 15x15 tiny: passed")
 # The kill-soak's short version: ten SIGKILLs of the loop, then the store's checks.
 add_test(NAME Tools.SoakOfTenKillsLeavesAWholeStore
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/soak --kills 10 --generations 4
@@ -71,5 +75,6 @@ set_tests_properties(Tools.StrategoLadderReadsEveryRung PROPERTIES
 # The scripts that run whole pipelines take tens of seconds under the
 # sanitizers: like the SLOW suites, they start first.
 set_tests_properties(Tools.TournamentResumesPairsPlayedAtOnce Tools.StrengthCheckOnATinyBudget
-  Tools.GomokuStrengthCheckOnATinyBudget Tools.SoakOfTenKillsLeavesAWholeStore
+  Tools.GomokuStrengthCheckOnATinyBudget Tools.Gomoku15NetFromABrainsGamesOnATinyBudget
+  Tools.SoakOfTenKillsLeavesAWholeStore
   Tools.StrategoLearnedRungOnATinyBudget Tools.StrategoLadderReadsEveryRung PROPERTIES COST 1000)

@@ -329,5 +329,54 @@ TEST(GomokuCli, ShippedNetPlaysItsBoard) {
   EXPECT_TRUE(std::regex_search(brain.out, std::regex(R"(^OK\n[0-8],[0-8]\n$)"))) << brain.out;
 }
 
+// The 15x15 freestyle net in models/ (tools/gomoku_15x15) is the brain's
+// default on its board: the default answers as `--engine zero` with it
+// does, and not as the threats engine; on another board or rule the
+// default is the threats engine, and the net named there is refused with
+// its board. On a small search it beats the threats engine from both sides.
+TEST(GomokuCli, ShippedFifteenNetIsTheBrainsDefaultOnItsBoard) {
+  const std::string model = std::string(ARBOR_MODELS_DIR) + "/gomoku15-freestyle.arbnn";
+  ASSERT_TRUE(std::filesystem::exists(model));
+  // Black h8 i9 h10 j9, White h9 i8 j8 on 15x15 (the same shape in the
+  // corner of 9x9): White to move, nothing forced.
+  const auto position = [](int size, const std::string& rule, int shift) {
+    std::string text =
+        "START " + std::to_string(size) + "\nINFO timeout_turn 5000\n" + rule + "BOARD\n";
+    const int stones[7][3] = {{7, 7, 2}, {7, 6, 1}, {8, 6, 2}, {8, 7, 1},
+                              {7, 5, 2}, {9, 7, 1}, {9, 6, 2}};
+    for (const auto& st : stones)
+      text += std::to_string(st[0] - shift) + "," + std::to_string(st[1] - shift) + "," +
+              std::to_string(st[2]) + "\n";
+    return text + "DONE\nEND\n";
+  };
+  const auto answer = [&](const std::string& board, std::vector<std::string> args) {
+    args.insert(args.begin(), {ARBOR_BINARY, "gomocup", "--playouts", "200", "--seed", "3"});
+    const auto r = testing::run_process(args, board);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(std::regex_match(r.out, std::regex(R"(^OK\n[0-9]+,[0-9]+\n$)"))) << r.out;
+    return r.out;
+  };
+  const std::string fifteen = position(15, "", 0);
+  const std::string by_default = answer(fifteen, {});
+  EXPECT_EQ(by_default, answer(fifteen, {"--engine", "zero", "--model", model}));
+  EXPECT_NE(by_default, answer(fifteen, {"--engine", "threats"}));
+  for (const std::string& board : {position(9, "", 3), position(15, "INFO rule 1\n", 0)})
+    EXPECT_EQ(answer(board, {}), answer(board, {"--engine", "threats"})) << board;
+
+  const auto named = testing::run_process(
+      {ARBOR_BINARY, "gomocup", "--engine", "zero", "--model", model, "--playouts", "50"},
+      "START 9\nBEGIN\nEND\n");
+  EXPECT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_NE(named.out.find("ERROR model: "), std::string::npos) << named.out;
+  EXPECT_NE(named.out.find("trained for 'gomoku 12x15x15 225'"), std::string::npos) << named.out;
+
+  const auto duel =
+      testing::run_process({ARBOR_BINARY, "duel", "--game", "gomoku", "--size", "15", "--games",
+                            "2", "--a-engine", "zero", "--a-model", model, "--a-playouts", "100",
+                            "--b-engine", "threats", "--b-playouts", "100"});
+  ASSERT_EQ(duel.exit_code, 0) << duel.err;
+  EXPECT_NE(duel.out.find("a (zero) against b (threats): 2.0 of 2"), std::string::npos) << duel.out;
+}
+
 }  // namespace
 }  // namespace arbor

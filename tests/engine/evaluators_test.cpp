@@ -1,7 +1,11 @@
 // The batched evaluator and the lambda mix, against direct computation.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "engine/batching_evaluator.h"
 #include "engine/mcts.h"
@@ -151,6 +155,90 @@ TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {
     }
     EXPECT_LE(net.largest, batch);
   }
+}
+
+// A barrier for two inside the net: each evaluation waits for one of the
+// other caller's, so both must be running at once. Waiting gives up after
+// five seconds, and then for good (a queue that runs one evaluation at a
+// time fails fast).
+struct Rendezvous {
+  // Whether the other caller arrived.
+  bool meet() {
+    std::unique_lock lock(m);
+    if (gave_up) return false;
+    const long phase_now = phase;
+    if (++arrived == 2) {
+      arrived = 0;
+      ++phase;
+      cv.notify_all();
+      return true;
+    }
+    if (cv.wait_for(lock, std::chrono::seconds(5), [&] { return phase != phase_now; })) return true;
+    gave_up = true;
+    return false;
+  }
+  std::mutex m;
+  std::condition_variable cv;
+  int arrived = 0;
+  long phase = 0;
+  bool gave_up = false;
+};
+
+// A net that meets the other caller inside each evaluation, counting the
+// evaluations that ran alone and whether any caller ran it while another
+// held it.
+struct MeetingNet : FakeNet {
+  explicit MeetingNet(Rendezvous& r) : r_(r) {}
+  void evaluate(const float* inputs, int batch, float* logits, float* values) {
+    if (busy.exchange(true)) ++shared;
+    if (!r_.meet()) ++alone;
+    FakeNet::evaluate(inputs, batch, logits, values);
+    busy = false;
+  }
+  Rendezvous& r_;
+  std::atomic<bool> busy{false};
+  std::atomic<int> shared{0}, alone{0};
+};
+
+// Batches of one on two copies of a net: two search threads evaluate at
+// once (each copy waits inside for the other to be running), each copy is
+// run by one caller at a time, and each caller gets its own answer.
+TEST(BatchingEvaluator, TwoCopiesOfANetEvaluateForTwoCallersAtOnce) {
+  Rendezvous meeting;
+  MeetingNet a(meeting), b(meeting);
+  auto queue = std::make_shared<BatchQueue<MeetingNet>>(
+      std::vector<MeetingNet*>{&a, &b}, BatchingConfig{1, std::chrono::microseconds(0), false});
+  // Positions with moves to play, the same count for each caller, so that
+  // no evaluation waits alone.
+  std::vector<tictactoe::State> positions;
+  for (const auto& s : testing::reachable_positions(tictactoe::State{}))
+    if (!s.is_terminal() && positions.size() < 200) positions.push_back(s);
+  ASSERT_EQ(positions.size(), 200u);
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> callers;
+  for (int t = 0; t < 2; ++t)
+    callers.emplace_back([&, t] {
+      BatchingEvaluator<tictactoe::State, MeetingNet> eval(queue, false);
+      Rng rng(static_cast<std::uint64_t>(t));
+      for (std::size_t i = static_cast<std::size_t>(t); i < 200; i += 2) {
+        const auto& s = positions[i];
+        ActionList actions;
+        s.legal_actions(actions);
+        std::vector<float> priors(actions.size()), want;
+        float v = 0;
+        const Returns r = eval.evaluate(s, actions, priors, rng);
+        expected(s, want, v);
+        if (std::fabs(r[s.to_move()] - v) > 1e-6f) ++wrong;
+        for (std::size_t k = 0; k < want.size(); ++k)
+          if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
+      }
+    });
+  for (auto& c : callers) c.join();
+  EXPECT_EQ(wrong.load(), 0);
+  EXPECT_EQ(a.alone + b.alone, 0) << "an evaluation ran while the other caller waited";
+  EXPECT_EQ(a.shared + b.shared, 0) << "two callers ran one copy at once";
+  EXPECT_EQ(a.positions + b.positions, 200);
+  EXPECT_EQ(queue->batches_of_size()[1], 200);
 }
 
 TEST(BatchingEvaluator, DrivesATwoThreadPuctSearch) {

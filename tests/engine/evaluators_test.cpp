@@ -56,6 +56,31 @@ void expected(const tictactoe::State& s, std::vector<float>& priors, float& v) {
   v = FakeNet::value(planes.data());
 }
 
+// Caller `t` of `callers` evaluates every callers-th of the first `count`
+// positions through its own evaluator on `queue`: the answers that differ
+// from the direct computation.
+template <class Net>
+int wrong_answers(const std::shared_ptr<BatchQueue<Net>>& queue,
+                  const std::vector<tictactoe::State>& positions, int t, int callers, int count,
+                  bool symmetry = false) {
+  BatchingEvaluator<tictactoe::State, Net> eval(queue, symmetry);
+  Rng rng(static_cast<std::uint64_t>(t));
+  int wrong = 0;
+  for (int i = t; i < count; i += callers) {
+    const auto& s = positions[static_cast<std::size_t>(i)];
+    ActionList actions;
+    s.legal_actions(actions);
+    std::vector<float> priors(actions.size()), want;
+    float v = 0;
+    const Returns r = eval.evaluate(s, actions, priors, rng);
+    expected(s, want, v);
+    if (std::fabs(r[s.to_move()] - v) > 1e-6f || std::fabs(r[1 - s.to_move()] + v) > 1e-6f) ++wrong;
+    for (std::size_t k = 0; k < want.size(); ++k)
+      if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
+  }
+  return wrong;
+}
+
 // Batches of eight through the batcher thread, and of one, which each
 // caller runs itself: the same answers.
 TEST(BatchingEvaluator, GivesTheNetsPriorsAndValue) {
@@ -63,22 +88,10 @@ TEST(BatchingEvaluator, GivesTheNetsPriorsAndValue) {
   for (const auto& [symmetry, batch] : {std::pair{false, 8}, {true, 8}, {false, 1}, {true, 1}}) {
     auto queue = std::make_shared<BatchQueue<FakeNet>>(
         net, BatchingConfig{batch, std::chrono::microseconds(100), symmetry});
-    BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, symmetry);
-    Rng rng(3);
-    int checked = 0;
-    for (const auto& s : testing::reachable_positions(tictactoe::State{})) {
-      if (++checked > 300) break;
-      ActionList actions;
-      s.legal_actions(actions);
-      std::vector<float> priors(actions.size()), want;
-      float v = 0;
-      const Returns r = eval.evaluate(s, actions, priors, rng);
-      expected(s, want, v);
-      for (std::size_t i = 0; i < want.size(); ++i)
-        ASSERT_NEAR(priors[i], want[i], 1e-6f) << s.to_string();
-      ASSERT_NEAR(r[s.to_move()], v, 1e-6f);
-      ASSERT_NEAR(r[1 - s.to_move()], -v, 1e-6f);
-    }
+    EXPECT_EQ(
+        wrong_answers(queue, testing::reachable_positions(tictactoe::State{}), 0, 1, 300, symmetry),
+        0)
+        << "symmetry " << symmetry << ", batch " << batch;
   }
 }
 
@@ -123,22 +136,7 @@ TEST(BatchingEvaluator, ConcurrentCallersAreBatchedAndEachGetsItsOwnAnswer) {
     std::atomic<int> wrong{0};
     std::vector<std::thread> callers;
     for (int t = 0; t < 4; ++t)
-      callers.emplace_back([&, t] {
-        BatchingEvaluator<tictactoe::State, FakeNet> eval(queue, false);
-        Rng rng(static_cast<std::uint64_t>(t));
-        for (std::size_t i = static_cast<std::size_t>(t); i < 800; i += 4) {
-          const auto& s = positions[i];
-          ActionList actions;
-          s.legal_actions(actions);
-          std::vector<float> priors(actions.size()), want;
-          float v = 0;
-          const Returns r = eval.evaluate(s, actions, priors, rng);
-          expected(s, want, v);
-          if (std::fabs(r[s.to_move()] - v) > 1e-6f) ++wrong;
-          for (std::size_t k = 0; k < want.size(); ++k)
-            if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
-        }
-      });
+      callers.emplace_back([&, t] { wrong += wrong_answers(queue, positions, t, 4, 800); });
     for (auto& c : callers) c.join();
     EXPECT_EQ(wrong.load(), 0);
     const auto counts = queue->batches_of_size();
@@ -217,22 +215,7 @@ TEST(BatchingEvaluator, TwoCopiesOfANetEvaluateForTwoCallersAtOnce) {
   std::atomic<int> wrong{0};
   std::vector<std::thread> callers;
   for (int t = 0; t < 2; ++t)
-    callers.emplace_back([&, t] {
-      BatchingEvaluator<tictactoe::State, MeetingNet> eval(queue, false);
-      Rng rng(static_cast<std::uint64_t>(t));
-      for (std::size_t i = static_cast<std::size_t>(t); i < 200; i += 2) {
-        const auto& s = positions[i];
-        ActionList actions;
-        s.legal_actions(actions);
-        std::vector<float> priors(actions.size()), want;
-        float v = 0;
-        const Returns r = eval.evaluate(s, actions, priors, rng);
-        expected(s, want, v);
-        if (std::fabs(r[s.to_move()] - v) > 1e-6f) ++wrong;
-        for (std::size_t k = 0; k < want.size(); ++k)
-          if (std::fabs(priors[k] - want[k]) > 1e-6f) ++wrong;
-      }
-    });
+    callers.emplace_back([&, t] { wrong += wrong_answers(queue, positions, t, 2, 200); });
   for (auto& c : callers) c.join();
   EXPECT_EQ(wrong.load(), 0);
   EXPECT_EQ(a.alone + b.alone, 0) << "an evaluation ran while the other caller waited";
